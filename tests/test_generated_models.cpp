@@ -15,6 +15,8 @@
 #include "cantilever6_unrolled.hpp"
 #include "cantilever6_unrolled_float.hpp"
 #include "cantilever_float.hpp"
+#include "cantilever_float_portable.hpp"
+#include "cantilever_portable.hpp"
 #include "lbracket/lbracket.hpp"  // golden: table, double, r = 16
 #include "lbracket6.hpp"          // precomputed from examples/lbracket/scene.toml at build time
 #include "model/model_file.hpp"
@@ -135,6 +137,14 @@ TEST(GeneratedModels, GoldenLbracketMatchesReference) {
 
 TEST(GeneratedModels, FloatTableMatchesReference) {
   expect_matches_reference<stvk::models::cantilever_float::Model>(golden("cantilever"), kFloat);
+}
+
+// STVK_PORTABLE_KERNELS: the same tables and loops in plain C++ (what a compiler without vector
+// extensions builds).
+TEST(GeneratedModels, PortableTableKernelsMatchReference) {
+  expect_matches_reference<stvk::models::cantilever_portable::Model>(golden("cantilever"), kDouble);
+  expect_matches_reference<stvk::models::cantilever_float_portable::Model>(golden("cantilever"),
+                                                                           kFloat);
 }
 
 TEST(GeneratedModels, CutModelsMatchReferenceInBothForms) {

@@ -7,13 +7,17 @@
 // header, so that including the header stays cheap.
 #include "lbracket.hpp"
 
+#include <cstring>
+
+#include "stvk/pack.hpp"
+
 namespace stvk::models::lbracket {
 
 using Scalar = Model::Scalar;
 constexpr int kR = Model::r;
 constexpr int kPairs = kR * (kR + 1) / 2;
 // Numbers per cache line: every table row below starts on one, and the loops run over whole
-// lines, so the compiler vectorizes them without reassociating a sum (no -ffast-math needed).
+// lines in Packs (stvk/pack.hpp), so each sum has a fixed order and no -ffast-math is needed.
 constexpr int kBlock = 64 / static_cast<int>(sizeof(Scalar));
 constexpr int kPairsPadded = (kPairs + kBlock - 1) / kBlock * kBlock;
 constexpr int kC4Size = 9792;
@@ -2923,6 +2927,20 @@ alignas(64) static const Scalar kC4Packed[kC4Size] = {
     3485200432.4638658,
 };
 
+using Pack = stvk::Pack<Scalar>;
+constexpr int kPack = stvk::kPackSize<Scalar>;
+// Rows of one cache-line group have the same length, and the M4 pass takes them four at a time.
+static_assert(kBlock % kPack == 0 && kBlock % 4 == 0);
+
+// The lanes of a Pack summed as a tree, in a fixed order.
+static Scalar lane_sum(const Pack& v) {
+  Scalar s[kPack];
+  std::memcpy(s, &v, sizeof s);
+  for (int w = kPack / 2; w > 0; w /= 2)
+    for (int i = 0; i < w; ++i) s[i] += s[i + w];
+  return s[0];
+}
+
 // Per pair p(i, j), i <= j: z_p = w q_i q_j, and the upper triangles of M3 and M4.
 struct PairTerms {
   alignas(64) Scalar z[kPairsPadded];
@@ -2937,32 +2955,71 @@ static void pair_terms(const Scalar* q, PairTerms& t) {
     t.z[p++] = q[l] * q[l];
   }
   for (int p = kPairs; p < kPairsPadded; ++p) t.z[p] = 0;
-  // M3 = C3(·,·,q): r axpys over the pairs
-  for (int p = 0; p < kPairsPadded; ++p) t.m3[p] = 0;
-  for (int k = 0; k < kR; ++k) {
-    const Scalar* column = kC3T + k * kPairsPadded;
-    const Scalar qk = q[k];
-    for (int p = 0; p < kPairsPadded; ++p) t.m3[p] += column[p] * qk;
-  }
-  // M4 = C4(·,·,q,q): one pass over the packed rows; row p gives its lower-triangle dot product
-  // to m4[p] and, as an axpy, its upper-triangle transpose to m4[0..p]. The sums go to a local
-  // array, which the compiler can tell apart from the tables, so it vectorizes without run-time
-  // alias checks (at -O2 too).
-  alignas(64) Scalar m4[kPairsPadded] = {};
-  const Scalar* row = kC4Packed;
-  for (int p = 0; p < kPairs; ++p) {
-    const int length = (p / kBlock + 1) * kBlock;
-    const Scalar zp = t.z[p];
-    Scalar dot[kBlock] = {};
-    for (int s0 = 0; s0 < length; s0 += kBlock) {
-      for (int i = 0; i < kBlock; ++i) {
-        dot[i] += row[s0 + i] * t.z[s0 + i];
-        m4[s0 + i] += row[s0 + i] * zp;
+  // M3 = C3(·,·,q): the r rows of C3ᵀ summed one cache line of pairs at a time, in registers.
+  for (int p0 = 0; p0 < kPairsPadded; p0 += kBlock) {
+    Pack m[kBlock / kPack] = {};
+    for (int k = 0; k < kR; ++k) {
+      const Scalar* column = kC3T + k * kPairsPadded + p0;
+      for (int u = 0; u < kBlock / kPack; ++u) {
+        Pack c;
+        std::memcpy(&c, column + u * kPack, sizeof c);
+        m[u] += c * q[k];
       }
     }
-    Scalar sum = 0;
-    for (int i = 0; i < kBlock; ++i) sum += dot[i];
-    m4[p] += sum;
+    std::memcpy(t.m3 + p0, m, sizeof m);
+  }
+  // M4 = C4(·,·,q,q): one pass over the packed rows, four rows at a time (rows of one cache-line
+  // group have the same length); each row gives its lower-triangle dot product to m4[p] and, as
+  // an axpy shared by the four, its upper-triangle transpose to m4[0..p].
+  alignas(64) Scalar m4[kPairsPadded] = {};
+  const Scalar* row = kC4Packed;
+  int p = 0;
+  for (; p + 4 <= kPairs; p += 4) {
+    const int length = (p / kBlock + 1) * kBlock;
+    const Scalar* r0 = row;
+    const Scalar* r1 = r0 + length;
+    const Scalar* r2 = r1 + length;
+    const Scalar* r3 = r2 + length;
+    const Scalar z0 = t.z[p], z1 = t.z[p + 1], z2 = t.z[p + 2], z3 = t.z[p + 3];
+    Pack d0 = {}, d1 = {}, d2 = {}, d3 = {};
+    for (int s = 0; s < length; s += kPack) {
+      Pack zs, m, c0, c1, c2, c3;
+      std::memcpy(&zs, t.z + s, sizeof zs);
+      std::memcpy(&m, m4 + s, sizeof m);
+      std::memcpy(&c0, r0 + s, sizeof c0);
+      std::memcpy(&c1, r1 + s, sizeof c1);
+      std::memcpy(&c2, r2 + s, sizeof c2);
+      std::memcpy(&c3, r3 + s, sizeof c3);
+      d0 += c0 * zs;
+      d1 += c1 * zs;
+      d2 += c2 * zs;
+      d3 += c3 * zs;
+      m += c0 * z0;
+      m += c1 * z1;
+      m += c2 * z2;
+      m += c3 * z3;
+      std::memcpy(m4 + s, &m, sizeof m);
+    }
+    m4[p] += lane_sum(d0);
+    m4[p + 1] += lane_sum(d1);
+    m4[p + 2] += lane_sum(d2);
+    m4[p + 3] += lane_sum(d3);
+    row += 4 * length;
+  }
+  for (; p < kPairs; ++p) {
+    const int length = (p / kBlock + 1) * kBlock;
+    const Scalar zp = t.z[p];
+    Pack d = {};
+    for (int s = 0; s < length; s += kPack) {
+      Pack zs, m, c;
+      std::memcpy(&zs, t.z + s, sizeof zs);
+      std::memcpy(&m, m4 + s, sizeof m);
+      std::memcpy(&c, row + s, sizeof c);
+      d += c * zs;
+      m += c * zp;
+      std::memcpy(m4 + s, &m, sizeof m);
+    }
+    m4[p] += lane_sum(d);
     row += length;
   }
   for (int p = 0; p < kPairsPadded; ++p) t.m4[p] = m4[p];

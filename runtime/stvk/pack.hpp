@@ -1,0 +1,69 @@
+#pragma once
+// stvk::Pack<Scalar>: 32 bytes of Scalars with elementwise +, −, ×, a Scalar operand broadcast in
+// those, and [] for the lanes. The table-form kernels of generated models are written in it so
+// that the dot products and axpys over the coefficient rows keep their partial sums in registers:
+// written as plain loops, g++ 12 and clang 14 spilled the accumulators or reloaded every row
+// (bench_runtime measured the plain loops 1.5× slower at r = 10 and r = 30).
+//
+// With GCC or Clang it is the compiler's vector extension type; elsewhere, or with
+// STVK_PORTABLE_KERNELS defined, a plain struct with the same operations. Kernels use Packs only
+// as local variables and move them to and from memory with std::memcpy, so no function's ABI
+// depends on the target's vector registers (-Wpsabi stays quiet without -mavx).
+#include <cstring>
+
+namespace stvk {
+
+template <class Scalar>
+struct PortablePack {
+  static constexpr int kSize = 32 / static_cast<int>(sizeof(Scalar));
+  Scalar lane[kSize];
+
+  Scalar& operator[](int i) { return lane[i]; }
+  Scalar operator[](int i) const { return lane[i]; }
+  friend PortablePack operator+(PortablePack a, const PortablePack& b) { return a += b; }
+  friend PortablePack operator*(PortablePack a, const PortablePack& b) {
+    for (int i = 0; i < kSize; ++i) a.lane[i] *= b.lane[i];
+    return a;
+  }
+  friend PortablePack operator+(PortablePack a, Scalar s) {
+    for (int i = 0; i < kSize; ++i) a.lane[i] += s;
+    return a;
+  }
+  friend PortablePack operator*(PortablePack a, Scalar s) {
+    for (int i = 0; i < kSize; ++i) a.lane[i] *= s;
+    return a;
+  }
+  PortablePack& operator+=(const PortablePack& b) {
+    for (int i = 0; i < kSize; ++i) lane[i] += b.lane[i];
+    return *this;
+  }
+};
+
+namespace detail {
+#if (defined(__GNUC__) || defined(__clang__)) && !defined(STVK_PORTABLE_KERNELS)
+template <class Scalar>
+struct PackOf;
+template <>
+struct PackOf<double> {
+  typedef double type __attribute__((vector_size(32)));
+};
+template <>
+struct PackOf<float> {
+  typedef float type __attribute__((vector_size(32)));
+};
+#else
+template <class Scalar>
+struct PackOf {
+  using type = PortablePack<Scalar>;
+};
+#endif
+}  // namespace detail
+
+template <class Scalar>
+using Pack = typename detail::PackOf<Scalar>::type;
+
+// Scalars per Pack.
+template <class Scalar>
+inline constexpr int kPackSize = 32 / static_cast<int>(sizeof(Scalar));
+
+}  // namespace stvk
