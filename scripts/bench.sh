@@ -16,11 +16,7 @@
 # Benchmarks run with 3 repetitions; summary.md reports medians of CPU time (the machine is shared).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-py=""
-for cand in "$(command -v python3 || true)" /usr/bin/python3; do
-  if [ -n "$cand" ] && "$cand" -c 'import jinja2' 2>/dev/null; then py="$cand"; break; fi
-done
-if [ -z "$py" ]; then echo "bench: no python3 with Jinja2; run scripts/setup.sh" >&2; exit 1; fi
+. scripts/lib/jinja_python.sh bench
 jobs="${JOBS:-2}"
 out=out/bench
 mkdir -p "$out"

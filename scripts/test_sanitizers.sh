@@ -1,14 +1,20 @@
 #!/usr/bin/env bash
-# The whole test suite under AddressSanitizer and UndefinedBehaviorSanitizer: CMakePresets.json's
-# asan preset (build-asan/, RelWithDebInfo, no -march=native, no benchmarks), built and run with
-# ctest. Any sanitizer report fails the test it happens in. JOBS overrides the parallelism.
+# The test suite under AddressSanitizer and UndefinedBehaviorSanitizer: CMakePresets.json's asan
+# preset (build-asan/, RelWithDebInfo, no -march=native, no benchmarks), built and run with ctest.
+# Any sanitizer report fails the test it happens in. JOBS overrides the parallelism.
+#   scripts/test_sanitizers.sh          the whole suite
+#   scripts/test_sanitizers.sh --ci     all but the two tests that only drive outside compilers
+#                                       (render_compile, embed_example: the code they compile is
+#                                       not instrumented, so ASan adds nothing there but time)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-py=""
-for cand in "$(command -v python3 || true)" /usr/bin/python3; do
-  if [ -n "$cand" ] && "$cand" -c 'import jinja2' 2>/dev/null; then py="$cand"; break; fi
-done
-if [ -z "$py" ]; then echo "test_sanitizers: no python3 with Jinja2; run scripts/setup.sh" >&2; exit 1; fi
+. scripts/lib/jinja_python.sh test_sanitizers
+exclude=()
+case "${1:-}" in
+  "") ;;
+  --ci) exclude=(-E '^(render_compile|embed_example)$') ;;
+  *) echo "usage: scripts/test_sanitizers.sh [--ci]" >&2; exit 2 ;;
+esac
 jobs="${JOBS:-$(nproc)}"
 # Also for what runs at build time (test discovery, stvk_add_model's precompute).
 export ASAN_OPTIONS="detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1"
@@ -16,5 +22,5 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 start=$(date +%s)
 cmake --preset asan -DPython3_EXECUTABLE="$py" >/dev/null
 cmake --build --preset asan -j "$jobs"
-ctest --preset asan -j "$jobs"
-echo "test_sanitizers: all tests passed under ASan + UBSan in $(( $(date +%s) - start )) s"
+ctest --preset asan -j "$jobs" "${exclude[@]}"
+echo "test_sanitizers: tests passed under ASan + UBSan in $(( $(date +%s) - start )) s"

@@ -404,7 +404,9 @@ TEST_F(BadInput, BasisSizesBeyondTheModel) {
   write("s.toml", replaced(beam_scene("grid.ele"), "linear_modes = 3", "linear_modes = 8"));
   expect_error("precompute s.toml -o m.json",
                {"s.toml: basis.linear_modes = 8 but the model has only 8 free DOFs"});
-  expect_error("modes s.toml -n 8", {"8 modes asked for a model with 8 free DOFs"});
+  expect_error("modes s.toml -n 8",
+               {"s.toml: modes -n 8 asks for 8 modes of a mesh with 8 free DOFs; ask for 1 to 7"});
+  expect_error("modes s.toml -n 0", {"s.toml: modes -n 0 asks for 0 modes"});
   // More vectors than the modes and their derivatives provide: 3 + 3·4/2 = 9.
   write("s.toml", replaced(beam_scene(), "size = 4", "size = 10"));
   expect_error("precompute s.toml -o m.json",
