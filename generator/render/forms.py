@@ -16,7 +16,11 @@ m4_p), mirroring the upper triangle.
 """
 import literals
 
-AUTO_UNROLLED_MAX_R = 8
+# From bench/bench_runtime on the bench scene (beam_r<r>_<form>_<scalar>/step, median of 3, g++ 12
+# -O3 -march=native): in double the unrolled step is faster at r = 5 (0.231 vs 0.255 µs) and the
+# table step from r = 6 (0.301 vs 0.330 µs; 0.481 vs 0.632 at r = 8); in float the two are within
+# 3 % from r = 6 to 8 and the table wins beyond.
+AUTO_UNROLLED_MAX_R = 5
 # Straight-line code stops paying at about this many multiply-adds (g++ -O2 took 154 s and 2.5 GB
 # at 50,000); `auto` never gets near it, an explicit `unrolled` above it gets a warning.
 UNROLLED_TERM_WARNING = 10_000
