@@ -97,8 +97,11 @@ function(stvk_add_model target)
     string(REGEX MATCH "(^|\n)${_key}=([^\n]*)" _m "${_plan}")
     set(_${_key} "${CMAKE_MATCH_2}")
   endforeach()
-  # Re-plan when the scene changes (its name, form or mesh may have changed).
-  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_input}")
+  # Re-plan when the scene changes (its name, form or mesh may have changed), or the rule that
+  # resolves the form.
+  get_filename_component(_render_dir "${STVKC_RENDER_SCRIPT}" DIRECTORY)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_input}"
+                                                                 "${_render_dir}/forms.py")
 
   set(_dir "${CMAKE_CURRENT_BINARY_DIR}/${target}")
   set(_json "${_dir}/${_name}.json")

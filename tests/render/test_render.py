@@ -261,10 +261,11 @@ class Rendering(Fixture):
         p = self.make("--r", "12")
         out = io.StringIO()
         with redirect_stdout(out):
-            self.assertEqual(stvkc_render.main(["--plan", p, "--size", "6", "--name", "cut6"]), 0)
+            size = str(forms.AUTO_UNROLLED_MAX_R)  # a cut that auto unrolls
+            self.assertEqual(stvkc_render.main(["--plan", p, "--size", size, "--name", "cut"]), 0)
         lines = dict(line.split("=", 1) for line in out.getvalue().splitlines())
         self.assertEqual((lines["name"], lines["form"], lines["outputs"]),
-                         ("cut6", "unrolled", "cut6.hpp"))
+                         ("cut", "unrolled", "cut.hpp"))
 
     def test_plan(self):
         out = io.StringIO()
