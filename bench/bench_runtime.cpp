@@ -120,12 +120,14 @@ std::optional<long> generated_c4_size(const std::string& source) {
   return std::nullopt;
 }
 
-// The table form's layout (templates/force_table.j2): rows padded to whole cache lines.
+// The table form's layout (templates/force_table.j2): K0 and C3 rows padded to whole cache
+// lines, C4 rows to whole 32-byte Packs.
 double table_bytes(const ModelInfo& info, Op op) {
   const long r = info.r, P = num_pairs(info.r), block = 64 / info.scalar_bytes;
+  const long pack = 32 / info.scalar_bytes;
   const long padded = (P + block - 1) / block * block;
   long c4 = 0;
-  for (long p = 0; p < P; ++p) c4 += (p / block + 1) * block;
+  for (long p = 0; p < P; ++p) c4 += (p / pack + 1) * pack;
   static std::map<std::string, long> from_source;
   if (!info.source.empty()) {
     auto it = from_source.find(info.source);

@@ -25,6 +25,7 @@ AUTO_UNROLLED_MAX_R = 5
 # at 50,000); `auto` never gets near it, an explicit `unrolled` above it gets a warning.
 UNROLLED_TERM_WARNING = 10_000
 CACHE_LINE = 64
+PACK_BYTES = 32  # stvk::Pack (runtime/stvk/pack.hpp): the C4 rows are padded to whole Packs
 
 
 def pair_list(r):
@@ -133,14 +134,16 @@ def table_kernel(model, scalar):
     c3t = []
     for k in range(r):
         c3t.append([lit(model.C3[p * r + k]) for p in range(P)] + [zero] * (padded - P))
-    # C4: row p of the packed lower triangle (s <= p), padded with zeros to whole cache lines so
-    # every row starts aligned; the diagonal is halved because the one-pass kernel adds it twice
-    # (once in the row's dot product, once in its axpy). Halving is exact.
+    # C4: row p of the packed lower triangle (s <= p), padded with zeros to whole Packs so every
+    # row starts on a Pack boundary (no load crosses a cache line) with half the padding of whole
+    # lines; the diagonal is halved because the one-pass kernel adds it twice (once in the row's
+    # dot product, once in its axpy). Halving is exact.
+    pack = PACK_BYTES // width
     c4 = []
     for p in range(P):
         row = model.C4[p * (p + 1) // 2: p * (p + 1) // 2 + p + 1]
         row = row[:p] + [row[p] / 2]
-        length = (p // block + 1) * block
+        length = (p // pack + 1) * pack
         c4.append([lit(c) for c in row] + [zero] * (length - (p + 1)))
     return {"block": block, "padded": padded, "k0": k0, "c3t": c3t, "c4": c4,
             "c4_size": sum(len(row) for row in c4), "terms": P * r + P * P + P}
