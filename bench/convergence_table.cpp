@@ -57,7 +57,8 @@ Scene beam_scene(const std::string& source_dir, const std::string& mesh) {
   tip.kind = Load::Kind::Traction;
   tip.where.kind = VertexSelector::Kind::Group;
   tip.where.group = "tip";
-  tip.value = Eigen::Vector2d(0.0, -kTipLoad / (kHeight * kThickness));
+  tip.value.resize(2);  // (assigning a Vector2d here trips g++ 12's -Warray-bounds in Eigen)
+  tip.value << 0.0, -kTipLoad / (kHeight * kThickness);
   s.loads.push_back(tip);
   return s;
 }

@@ -5,6 +5,7 @@
 # out/bench/:
 #   machine.json, machine_limits.txt      this machine's FMA peak and read bandwidths (one core)
 #   bench_runtime.{json,txt}              per-call and per-step times of every model and baseline
+#   bench_solve.{json,txt}                the r × r solve of a step on its own (stvk::DenseSpdSolve)
 #   bench_precompute.{json,txt}           the precompute (basis, coefficients) of the bench scene
 #   build_times.tsv                       compile time (from build-bench/.ninja_log) and object
 #                                         size of every generated model
@@ -23,7 +24,8 @@ mkdir -p "$out"
 
 cmake -S . -B build-bench -G Ninja -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE="$py" \
   -DSTVKC_BENCH_MODELS=ON -DSTVKC_BUILD_TESTS=OFF -DSTVKC_BUILD_BENCH=ON >/dev/null
-cmake --build build-bench -j "$jobs" --target machine_limits bench_runtime bench_precompute
+cmake --build build-bench -j "$jobs" --target machine_limits bench_runtime bench_solve \
+  bench_precompute
 "$py" bench/bench_summary.py build-times build-bench > "$out/build_times.tsv"
 
 : > "$out/load.txt"
@@ -36,6 +38,9 @@ load "bench_runtime, before"
 build-bench/bench/bench_runtime --machine="$out/machine.json" "${reps[@]}" \
   --benchmark_out="$out/bench_runtime.json" --benchmark_out_format=json "$@" \
   | tee "$out/bench_runtime.txt"
+load "bench_solve, before"
+build-bench/bench/bench_solve "${reps[@]}" \
+  --benchmark_out="$out/bench_solve.json" --benchmark_out_format=json | tee "$out/bench_solve.txt"
 load "bench_precompute, before"
 build-bench/bench/bench_precompute "${reps[@]}" \
   --benchmark_out="$out/bench_precompute.json" --benchmark_out_format=json \

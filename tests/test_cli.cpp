@@ -39,7 +39,14 @@ std::string read_text(const fs::path& file) {
   return s.str();
 }
 
-std::string quote(const fs::path& p) { return "'" + p.string() + "'"; }
+// Appended rather than `"'" + p.string() + "'"`, which trips g++ 12's -Wrestrict (a false
+// positive inside std::string).
+std::string quote(const fs::path& p) {
+  std::string q(1, '\'');
+  q += p.string();
+  q += '\'';
+  return q;
+}
 
 std::vector<std::string> split(const std::string& line, char sep) {
   std::vector<std::string> out;

@@ -1,0 +1,57 @@
+// The r × r solve of an implicit step on its own: stvk::DenseSpdSolve
+// (runtime/stvk/dense_solve.hpp: Eigen's LLT and its in-place solve, for a fixed-size matrix) on
+// a positive definite matrix, at the sizes of bench_runtime. Subtracted from bench_runtime's
+// `step`, it shows how much of a step the solve takes next to the fused force-and-stiffness call.
+//
+//   bench_solve [Google Benchmark flags]
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Core>
+#include <cstdlib>
+#include <string>
+
+#include "stvk/dense_solve.hpp"
+
+namespace {
+
+template <class Scalar, int R>
+void solve(benchmark::State& state) {
+  using Matrix = Eigen::Matrix<Scalar, R, R>;
+  using Vector = Eigen::Matrix<Scalar, R, 1>;
+  std::srand(1);  // Eigen's Random draws from std::rand: the same matrix every run
+  const Matrix B = Matrix::Random();
+  const Matrix A = B * B.transpose() + Scalar(R) * Matrix::Identity();
+  const Vector b = Vector::Random();
+  stvk::DenseSpdSolve<Scalar, R> solver;
+  Vector x;
+  bool fallback = false;
+  for (auto _ : state) {
+    x = b;
+    benchmark::DoNotOptimize(solver.solve(A, x, fallback));
+    benchmark::ClobberMemory();
+  }
+  state.counters["fallback"] = fallback;
+  state.counters["residual"] = static_cast<double>((A * x - b).norm() / b.norm());
+}
+
+template <int R>
+void register_size() {
+  benchmark::RegisterBenchmark(("solve_f64/r=" + std::to_string(R)).c_str(), solve<double, R>);
+  benchmark::RegisterBenchmark(("solve_f32/r=" + std::to_string(R)).c_str(), solve<float, R>);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  register_size<5>();
+  register_size<10>();
+  register_size<20>();
+  register_size<30>();
+  register_size<40>();
+  register_size<60>();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
