@@ -19,7 +19,8 @@ endfunction()
 
 # The scene reader with toml++ compiled in (header-only), so that the TOML parser itself is
 # instrumented too rather than called in the system's shared library.
-stvkc_fuzz_target(fuzz_scene fuzz_scene.cpp ${PROJECT_SOURCE_DIR}/generator/scene/scene_toml.cpp)
+stvkc_fuzz_target(fuzz_scene fuzz_scene.cpp ${PROJECT_SOURCE_DIR}/generator/scene/scene_toml.cpp
+                  ${PROJECT_SOURCE_DIR}/generator/scene/toml_text_check.cpp)
 target_include_directories(fuzz_scene PRIVATE ${PROJECT_SOURCE_DIR}/generator)
 target_compile_definitions(fuzz_scene PRIVATE TOML_HEADER_ONLY=1)
 target_link_libraries(fuzz_scene PRIVATE Eigen3::Eigen fmt::fmt)

@@ -192,6 +192,17 @@ TEST(SceneRead, DefaultsApply) {
   EXPECT_FALSE(s.codegen.embed_mesh);
 }
 
+TEST(SceneRead, NonAsciiInCommentsAndStringsIsFine) {
+  // Comments may hold anything; strings anything but what toml++ 3.3 mishandles (Greek is).
+  const std::string text = "# ν = 0.3, µ, × and \u3000 in a comment\n" +
+                           replace(kMinimal, "[mesh]", "[mesh] # Poisson's ν") +
+                           "[[constraints]]\ngroup = \"梁\" # ν\n";
+  Scene s;
+  ASSERT_NO_THROW(s = parse_scene(text, "scene.toml"));
+  ASSERT_EQ(s.constraints.size(), 1u);
+  EXPECT_EQ(s.constraints[0].group, "梁");
+}
+
 TEST(SceneRead, IntegersAreAcceptedAsFloats) {
   std::string text = replace(kMinimal, "youngs_modulus = 1.0e6", "youngs_modulus = 1000000");
   text = replace(text, "density = 1000.0", "density = 1000");
@@ -389,6 +400,12 @@ std::vector<BadScene> bad_scenes() {
       {"duplicate_key", with("density = 2.0\n"), 8, "malformed TOML", "density"},
       {"unclosed_string", edit("name = \"beam\"", "name = \"beam"), 1, "malformed TOML",
        "scene.toml"},
+      // Non-ASCII where TOML has none (toml++ 3.3 must not see these: toml_text_check.hpp).
+      {"non_ascii_after_a_value", edit("name = \"beam\"", "name = \"beam\" ×"), 1,
+       "scene.toml:1:15: the character U+00D7 '×'", "outside a string or a comment"},
+      {"non_ascii_key", with("ν = 0.3\n"), 8, "U+03BD", "outside a string or a comment"},
+      {"greek_in_a_string", with("[[constraints]]\ngroup = \"ν\"\n"), 9, "U+03BD",
+       "in a string: this build's TOML library (toml++ 3.3)"},
       // Value checks.
       {"name_not_identifier", edit("name = \"beam\"", "name = \"2beam\""), 1, "name = \"2beam\"",
        "C++ identifier"},

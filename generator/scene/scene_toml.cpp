@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "common/error.hpp"
+#include "scene/toml_text_check.hpp"
 
 namespace stvkc {
 namespace {
@@ -689,9 +690,10 @@ Scene Reader::read(const toml::table& root, const std::filesystem::path& scene_p
 
 Scene parse_scene(std::string_view text, const std::filesystem::path& file_for_messages) {
   const std::string file = file_for_messages.string();
+  const std::string safe_text = toml_text_for_parser(text, file);
   toml::table root;
   try {
-    root = toml::parse(text, std::string_view{file});
+    root = toml::parse(safe_text, std::string_view{file});
   } catch (const toml::parse_error& e) {
     fail("{}:{}: malformed TOML: {} (column {}); see the README, Scene files", file,
          e.source().begin.line, e.description(), e.source().begin.column);
