@@ -20,7 +20,7 @@ import literals
 # -O3 -march=native, two runs on the shared machine): in double the unrolled step is faster at
 # r = 5 (0.231 vs 0.255 µs, 0.236 vs 0.294), the two are within 10 % at r = 6 (the runs disagree
 # on the order) and the table is faster from r = 7 (0.447 vs 0.574; at r = 8 0.570 vs 0.639); in
-# float they are within a few % from r = 6 to 8, the table clearly ahead from r = 10.
+# float they are within 10 % from r = 6 to 8, the table clearly ahead from r = 10.
 AUTO_UNROLLED_MAX_R = 5
 # Straight-line code stops paying at about this many multiply-adds (g++ -O2 took 154 s and 2.5 GB
 # at 50,000); `auto` never gets near it, an explicit `unrolled` above it gets a warning.
