@@ -91,8 +91,9 @@ class Scanner {
   void string_character() {
     size_t length = 1;
     if (mishandled_at(i_, length))
-      refuse("in a string: this build's TOML library (toml++ 3.3) cannot read it safely; use ASCII "
-             "there (comments may hold any character)");
+      refuse(
+          "in a string: this build's TOML library (toml++ 3.3) cannot read it safely; use ASCII "
+          "there (comments may hold any character)");
     advance(1);
   }
 
