@@ -16,8 +16,9 @@ namespace stvk::models::lbracket {
 using Scalar = Model::Scalar;
 constexpr int kR = Model::r;
 constexpr int kPairs = kR * (kR + 1) / 2;
-// Numbers per cache line: every table row below starts on one, and the loops run over whole
-// lines in Packs (stvk/pack.hpp), so each sum has a fixed order and no -ffast-math is needed.
+// Numbers per cache line: the K0 and C3 rows below start on one and are padded to whole lines,
+// the C4 rows to whole Packs (stvk/pack.hpp); the loops run over Packs, so each sum has a fixed
+// order and no -ffast-math is needed.
 constexpr int kBlock = 64 / static_cast<int>(sizeof(Scalar));
 constexpr int kPairsPadded = (kPairs + kBlock - 1) / kBlock * kBlock;
 constexpr int kC4Size = 9520;
@@ -2919,15 +2920,6 @@ constexpr int kPack = stvk::kPackSize<Scalar>;
 // a time.
 static_assert(kBlock % kPack == 0 && kPack % 4 == 0);
 
-// The lanes of a Pack summed as a tree, in a fixed order.
-static Scalar lane_sum(const Pack& v) {
-  Scalar s[kPack];
-  std::memcpy(s, &v, sizeof s);
-  for (int w = kPack / 2; w > 0; w /= 2)
-    for (int i = 0; i < w; ++i) s[i] += s[i + w];
-  return s[0];
-}
-
 // Per pair p(i, j), i <= j: z_p = w q_i q_j, and the upper triangles of M3 and M4.
 struct PairTerms {
   alignas(64) Scalar z[kPairsPadded];
@@ -2987,10 +2979,10 @@ static void pair_terms(const Scalar* q, PairTerms& t) {
       m += c3 * z3;
       std::memcpy(m4 + s, &m, sizeof m);
     }
-    m4[p] += lane_sum(d0);
-    m4[p + 1] += lane_sum(d1);
-    m4[p + 2] += lane_sum(d2);
-    m4[p + 3] += lane_sum(d3);
+    m4[p] += stvk::lane_sum<Scalar>(d0);
+    m4[p + 1] += stvk::lane_sum<Scalar>(d1);
+    m4[p + 2] += stvk::lane_sum<Scalar>(d2);
+    m4[p + 3] += stvk::lane_sum<Scalar>(d3);
     row += 4 * length;
   }
   for (; p < kPairs; ++p) {
@@ -3006,7 +2998,7 @@ static void pair_terms(const Scalar* q, PairTerms& t) {
       m += c * zp;
       std::memcpy(m4 + s, &m, sizeof m);
     }
-    m4[p] += lane_sum(d);
+    m4[p] += stvk::lane_sum<Scalar>(d);
     row += length;
   }
   for (int p = 0; p < kPairsPadded; ++p) t.m4[p] = m4[p];

@@ -66,4 +66,14 @@ using Pack = typename detail::PackOf<Scalar>::type;
 template <class Scalar>
 inline constexpr int kPackSize = 32 / static_cast<int>(sizeof(Scalar));
 
+// The lanes of a Pack summed as a tree, in a fixed order (by reference: no vector ABI).
+template <class Scalar>
+inline Scalar lane_sum(const Pack<Scalar>& v) {
+  Scalar s[kPackSize<Scalar>];
+  std::memcpy(s, &v, sizeof s);
+  for (int w = kPackSize<Scalar> / 2; w > 0; w /= 2)
+    for (int i = 0; i < w; ++i) s[i] += s[i + w];
+  return s[0];
+}
+
 }  // namespace stvk
