@@ -1,11 +1,14 @@
 // The r × r solve of an implicit step on its own: stvk::DenseSpdSolve
-// (runtime/stvk/dense_solve.hpp: Eigen's LLT and its in-place solve, for a fixed-size matrix) on
-// a positive definite matrix, at the sizes of bench_runtime. Subtracted from bench_runtime's
-// `step`, it shows how much of a step the solve takes next to the fused force-and-stiffness call.
+// (runtime/stvk/dense_solve.hpp: the written-out LDLᵀ up to r = 20, Eigen's LLT above) on a
+// positive definite matrix, at the sizes of bench_runtime and around the LDLᵀ threshold, next to
+// Eigen's fixed-size LLT and in-place solve alone (`llt_f64`), which sets that threshold.
+// Subtracted from bench_runtime's `step`, it shows how much of a step the solve takes next to the
+// fused force-and-stiffness call.
 //
 //   bench_solve [Google Benchmark flags]
 #include <benchmark/benchmark.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cstdlib>
 #include <string>
@@ -34,10 +37,31 @@ void solve(benchmark::State& state) {
   state.counters["residual"] = static_cast<double>((A * x - b).norm() / b.norm());
 }
 
+template <class Scalar, int R>
+void eigen_llt(benchmark::State& state) {
+  using Matrix = Eigen::Matrix<Scalar, R, R>;
+  using Vector = Eigen::Matrix<Scalar, R, 1>;
+  std::srand(1);
+  const Matrix B = Matrix::Random();
+  const Matrix A = B * B.transpose() + Scalar(R) * Matrix::Identity();
+  const Vector b = Vector::Random();
+  Eigen::LLT<Matrix> llt(R);
+  Vector x;
+  for (auto _ : state) {
+    x = b;
+    llt.compute(A);
+    llt.solveInPlace(x);
+    benchmark::DoNotOptimize(x.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["residual"] = static_cast<double>((A * x - b).norm() / b.norm());
+}
+
 template <int R>
 void register_size() {
   benchmark::RegisterBenchmark(("solve_f64/r=" + std::to_string(R)).c_str(), solve<double, R>);
   benchmark::RegisterBenchmark(("solve_f32/r=" + std::to_string(R)).c_str(), solve<float, R>);
+  benchmark::RegisterBenchmark(("llt_f64/r=" + std::to_string(R)).c_str(), eigen_llt<double, R>);
 }
 
 }  // namespace
@@ -45,7 +69,9 @@ void register_size() {
 int main(int argc, char** argv) {
   register_size<5>();
   register_size<10>();
+  register_size<15>();
   register_size<20>();
+  register_size<24>();
   register_size<30>();
   register_size<40>();
   register_size<60>();

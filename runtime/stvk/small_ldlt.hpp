@@ -1,0 +1,55 @@
+#pragma once
+// A = L D Lᵀ without pivoting for a small symmetric matrix of fixed size: the factorization of
+// DenseSpdSolve below detail::kSmallLdltMaxSize. No square roots, one division per column, and
+// solves that only multiply: at these sizes the time is the chain of dependent operations, which
+// Eigen's general LLT makes longer. Without pivoting it is as stable as Cholesky for positive
+// definite matrices, and a pivot that is not positive (or not a number) means A is not one:
+// factor() then returns false and the caller falls back.
+namespace stvk::detail {
+
+inline constexpr int kSmallLdltMaxSize = 20;
+
+template <typename Scalar, int R>
+class SmallLdlt {
+ public:
+  // a(i, j) for j <= i: the lower triangle of A (any matrix type with operator()).
+  template <class Matrix>
+  bool factor(const Matrix& a) {
+    for (int j = 0; j < R; ++j) {
+      Scalar d = a(j, j);
+      for (int k = 0; k < j; ++k) d -= ld_[j][k] * l_[j][k];
+      if (!(d > Scalar(0))) return false;
+      const Scalar inv = Scalar(1) / d;
+      inv_d_[j] = inv;
+      for (int i = j + 1; i < R; ++i) {
+        Scalar s = a(i, j);
+        for (int k = 0; k < j; ++k) s -= ld_[i][k] * l_[j][k];
+        ld_[i][j] = s;        // l_ij d_j
+        l_[i][j] = s * inv;  // l_ij
+      }
+    }
+    return true;
+  }
+
+  // b := A⁻¹ b with the last factorization: L y = b, z = D⁻¹ y, Lᵀ x = z.
+  void solve_in_place(Scalar* b) const {
+    for (int i = 0; i < R; ++i) {
+      Scalar s = b[i];
+      for (int k = 0; k < i; ++k) s -= l_[i][k] * b[k];
+      b[i] = s;
+    }
+    for (int i = 0; i < R; ++i) b[i] *= inv_d_[i];
+    for (int i = R - 1; i >= 0; --i) {
+      Scalar s = b[i];
+      for (int k = i + 1; k < R; ++k) s -= l_[k][i] * b[k];
+      b[i] = s;
+    }
+  }
+
+ private:
+  Scalar l_[R][R] = {};   // unit lower triangle, below the diagonal
+  Scalar ld_[R][R] = {};  // l_ij d_j, reused by the later columns
+  Scalar inv_d_[R] = {};
+};
+
+}  // namespace stvk::detail

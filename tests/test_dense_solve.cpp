@@ -1,0 +1,97 @@
+// stvk::DenseSpdSolve: the written-out LDLᵀ of small sizes against Eigen's LLT, its fallback on
+// matrices that are not positive definite, and the Eigen path above the threshold.
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <limits>
+
+#include "stvk/dense_solve.hpp"
+
+namespace {
+
+// B Bᵀ + shift I: its eigenvalues lie in [shift, |B|_F² + shift], which bounds its condition.
+template <int R>
+Eigen::Matrix<double, R, R> spd_matrix(unsigned seed, double shift, double* cond = nullptr) {
+  std::srand(seed);  // Eigen's Random draws from std::rand
+  const Eigen::Matrix<double, R, R> B = Eigen::Matrix<double, R, R>::Random();
+  if (cond) *cond = (B.squaredNorm() + shift) / shift;
+  return B * B.transpose() + shift * Eigen::Matrix<double, R, R>::Identity();
+}
+
+template <int R>
+void expect_matches_llt(unsigned seed, double shift) {
+  using Vector = Eigen::Matrix<double, R, 1>;
+  double cond = 0;
+  const auto A = spd_matrix<R>(seed, shift, &cond);
+  const Vector b = Vector::Random();
+  const Vector expect = A.llt().solve(b);
+  stvk::DenseSpdSolve<double, R> solver;
+  Vector x = b;
+  bool fallback = true;
+  ASSERT_TRUE(solver.solve(A, x, fallback));
+  EXPECT_FALSE(fallback);
+  // Both are backward stable: they agree to the condition number times the rounding error.
+  EXPECT_LE((x - expect).norm(), 64 * cond * std::numeric_limits<double>::epsilon() * expect.norm())
+      << "R = " << R << ", seed " << seed;
+  EXPECT_LE((A * x - b).norm(), 1e-12 * (A.norm() * x.norm() + b.norm()));
+}
+
+TEST(DenseSpdSolve, SmallSizesMatchEigenLlt) {
+  static_assert(stvk::DenseSpdSolve<double, 20>::kSmall && !stvk::DenseSpdSolve<double, 21>::kSmall);
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    expect_matches_llt<1>(seed, 1.0);
+    expect_matches_llt<2>(seed, 1.0);
+    expect_matches_llt<5>(seed, 1.0);
+    expect_matches_llt<10>(seed, 1e-3);  // badly conditioned, still positive definite
+    expect_matches_llt<13>(seed, 1.0);
+    expect_matches_llt<20>(seed, 0.1);
+    expect_matches_llt<24>(seed, 1.0);  // Eigen's LLT
+  }
+}
+
+template <int R>
+void expect_fallback_on_indefinite() {
+  using Matrix = Eigen::Matrix<double, R, R>;
+  using Vector = Eigen::Matrix<double, R, 1>;
+  Matrix A = spd_matrix<R>(7, 1.0);
+  A(R / 2, R / 2) = -50;  // indefinite but regular: Eigen's pivoted LDLᵀ solves it
+  const Vector b = Vector::Random();
+  stvk::DenseSpdSolve<double, R> solver;
+  Vector x = b;
+  bool fallback = false;
+  ASSERT_TRUE(solver.solve(A, x, fallback));
+  EXPECT_TRUE(fallback);
+  EXPECT_LE((A * x - b).norm(), 1e-10 * (A.norm() * x.norm() + b.norm()));
+}
+
+TEST(DenseSpdSolve, IndefiniteMatrixFallsBackToPivotedLdlt) {
+  expect_fallback_on_indefinite<4>();
+  expect_fallback_on_indefinite<10>();
+  expect_fallback_on_indefinite<30>();
+}
+
+TEST(DenseSpdSolve, NotANumberIsRefusedNotPassedOn) {
+  Eigen::Matrix<double, 6, 6> A = spd_matrix<6>(3, 1.0);
+  A(2, 2) = std::numeric_limits<double>::quiet_NaN();
+  Eigen::Matrix<double, 6, 1> x = Eigen::Matrix<double, 6, 1>::Ones();
+  stvk::DenseSpdSolve<double, 6> solver;
+  bool fallback = false;
+  EXPECT_FALSE(solver.solve(A, x, fallback));
+  EXPECT_TRUE(fallback);
+}
+
+TEST(DenseSpdSolve, FloatSmallSize) {
+  using Matrix = Eigen::Matrix<float, 10, 10>;
+  using Vector = Eigen::Matrix<float, 10, 1>;
+  const Matrix A = spd_matrix<10>(11, 1.0).cast<float>();
+  const Vector b = Vector::Random();
+  stvk::DenseSpdSolve<float, 10> solver;
+  Vector x = b;
+  bool fallback = true;
+  ASSERT_TRUE(solver.solve(A, x, fallback));
+  EXPECT_FALSE(fallback);
+  EXPECT_LE((A * x - b).norm(), 1e-5f * (A.norm() * x.norm() + b.norm()));
+}
+
+}  // namespace
