@@ -109,42 +109,56 @@ int k0_reads(Op op) {
   return 1;
 }
 
-// kC4Size of a generated table-form .cpp: the padded length of its packed pair table.
-std::optional<long> generated_c4_size(const std::string& source) {
+// What a generated table-form .cpp says of its C4 table: kC4Size, and whether it is the full
+// (pairs × pairs) table (kC4Full) or its packed lower triangle.
+struct C4Layout {
+  long size = 0;
+  bool full = false;
+};
+
+std::optional<C4Layout> generated_c4_layout(const std::string& source) {
   std::ifstream in(source);
   std::string line;
   static const std::regex pattern(R"(constexpr int kC4Size = (\d+);)");
   std::smatch m;
-  while (std::getline(in, line))
-    if (std::regex_search(line, m, pattern)) return std::stol(m[1]);
-  return std::nullopt;
+  std::optional<C4Layout> layout;
+  bool full = false;
+  while (std::getline(in, line)) {
+    if (std::regex_search(line, m, pattern)) layout = C4Layout{std::stol(m[1]), false};
+    if (line.find("kC4Full[kC4Size]") != std::string::npos) full = true;
+  }
+  if (layout) layout->full = full;
+  return layout;
 }
 
 // The table form's layout (templates/force_table.j2): K0 and C3 rows padded to whole cache
-// lines, C4 rows to whole 32-byte Packs.
+// lines; C4 either in full with rows padded like them, or its packed lower triangle with rows
+// padded to whole 32-byte Packs.
 double table_bytes(const ModelInfo& info, Op op) {
   const long r = info.r, P = num_pairs(info.r), block = 64 / info.scalar_bytes;
   const long pack = 32 / info.scalar_bytes;
   const long padded = (P + block - 1) / block * block;
-  long c4 = 0;
-  for (long p = 0; p < P; ++p) c4 += (p / pack + 1) * pack;
+  long triangle = 0;
+  for (long p = 0; p < P; ++p) triangle += (p / pack + 1) * pack;
+  long c4 = triangle;
   static std::map<std::string, long> from_source;
   if (!info.source.empty()) {
     auto it = from_source.find(info.source);
     if (it == from_source.end()) {
-      const std::optional<long> n = generated_c4_size(info.source);
-      if (!n) {
+      const std::optional<C4Layout> layout = generated_c4_layout(info.source);
+      const long expect = layout && layout->full ? P * padded : triangle;
+      if (!layout) {
         fmt::print(stderr,
-                   "bench_runtime: no kC4Size in {}; assuming the layout of "
+                   "bench_runtime: no kC4Size in {}; assuming the packed triangle of "
                    "templates/force_table.j2 ({} numbers)\n",
-                   info.source, c4);
-      } else if (*n != c4) {
+                   info.source, triangle);
+      } else if (layout->size != expect) {
         fmt::print(stderr,
                    "bench_runtime: {} has kC4Size = {}, the layout formula {}; using the "
                    "file's\n",
-                   info.source, *n, c4);
+                   info.source, layout->size, expect);
       }
-      it = from_source.emplace(info.source, n.value_or(c4)).first;
+      it = from_source.emplace(info.source, layout ? layout->size : triangle).first;
     }
     c4 = it->second;
   }

@@ -45,19 +45,24 @@ stvk_add_model(stvkc_gen_cantilever6_unrolled_float MODEL ${_stvkc_cantilever} S
                FORM unrolled SCALAR float NAME cantilever6_unrolled_float)
 stvk_add_model(stvkc_gen_cantilever6_table MODEL ${_stvkc_cantilever} SIZE 6 FORM table
                NAME cantilever6_table)
+stvk_add_model(stvkc_gen_cantilever6_table_float MODEL ${_stvkc_cantilever} SIZE 6 FORM table
+               SCALAR float NAME cantilever6_table_float)
 # The table kernels written with plain loops instead of vector extensions (stvk/pack.hpp).
 stvk_add_model(stvkc_gen_cantilever_portable MODEL ${_stvkc_cantilever} FORM table
                NAME cantilever_portable)
 stvk_add_model(stvkc_gen_cantilever_float_portable MODEL ${_stvkc_cantilever} FORM table
                SCALAR float NAME cantilever_float_portable)
+stvk_add_model(stvkc_gen_cantilever6_portable MODEL ${_stvkc_cantilever} SIZE 6 FORM table
+               NAME cantilever6_portable)
 target_compile_definitions(stvkc_gen_cantilever_portable PRIVATE STVK_PORTABLE_KERNELS)
+target_compile_definitions(stvkc_gen_cantilever6_portable PRIVATE STVK_PORTABLE_KERNELS)
 target_compile_definitions(stvkc_gen_cantilever_float_portable PRIVATE STVK_PORTABLE_KERNELS)
 stvk_add_model(stvkc_gen_lbracket6 SCENE ${PROJECT_SOURCE_DIR}/examples/lbracket/scene.toml SIZE 6
                NAME lbracket6)
 set(_stvkc_gen_models stvkc_golden_models stvkc_gen_cantilever_float
     stvkc_gen_cantilever6_unrolled stvkc_gen_cantilever6_unrolled_float
-    stvkc_gen_cantilever6_table stvkc_gen_lbracket6 stvkc_gen_cantilever_portable
-    stvkc_gen_cantilever_float_portable)
+    stvkc_gen_cantilever6_table stvkc_gen_cantilever6_table_float stvkc_gen_lbracket6
+    stvkc_gen_cantilever_portable stvkc_gen_cantilever_float_portable stvkc_gen_cantilever6_portable)
 foreach(_t IN LISTS _stvkc_gen_models)
   get_target_property(_type ${_t} TYPE)
   if(NOT _type STREQUAL "INTERFACE_LIBRARY")

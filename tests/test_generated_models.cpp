@@ -11,7 +11,9 @@
 #include <string>
 
 #include "cantilever/cantilever.hpp"  // golden: table, double, r = 20
+#include "cantilever6_portable.hpp"
 #include "cantilever6_table.hpp"
+#include "cantilever6_table_float.hpp"
 #include "cantilever6_unrolled.hpp"
 #include "cantilever6_unrolled_float.hpp"
 #include "cantilever_float.hpp"
@@ -140,11 +142,13 @@ TEST(GeneratedModels, FloatTableMatchesReference) {
 }
 
 // STVK_PORTABLE_KERNELS: the same tables and loops in plain C++ (what a compiler without vector
-// extensions builds).
+// extensions builds), for the packed triangle of C4 (r = 20) and the full table (r = 6).
 TEST(GeneratedModels, PortableTableKernelsMatchReference) {
   expect_matches_reference<stvk::models::cantilever_portable::Model>(golden("cantilever"), kDouble);
   expect_matches_reference<stvk::models::cantilever_float_portable::Model>(golden("cantilever"),
                                                                            kFloat);
+  expect_matches_reference<stvk::models::cantilever6_portable::Model>(
+      stvkc::truncate(golden("cantilever"), 6), kDouble);
 }
 
 TEST(GeneratedModels, CutModelsMatchReferenceInBothForms) {
@@ -152,6 +156,7 @@ TEST(GeneratedModels, CutModelsMatchReferenceInBothForms) {
   expect_matches_reference<stvk::models::cantilever6_unrolled::Model>(m6, kDouble);
   expect_matches_reference<stvk::models::cantilever6_table::Model>(m6, kDouble);
   expect_matches_reference<stvk::models::cantilever6_unrolled_float::Model>(m6, kFloat);
+  expect_matches_reference<stvk::models::cantilever6_table_float::Model>(m6, kFloat);
 }
 
 TEST(GeneratedModels, ScenePrecomputedAtBuildTimeMatchesItsModelFile) {

@@ -2920,6 +2920,48 @@ constexpr int kPack = stvk::kPackSize<Scalar>;
 // a time.
 static_assert(kBlock % kPack == 0 && kPack % 4 == 0);
 
+// out = Σ_k w_k table[k] over n rows of kPairsPadded numbers, Lines cache lines of the sum at a
+// time in registers, each sum in the order of k. Four lines are eight Packs of double: enough
+// independent sums to keep both FMA units busy through each one's latency (one line at a time,
+// two sums, leaves them idle three cycles in four).
+template <int Lines>
+static void row_sums_lines(const Scalar* table, int n, const Scalar* w, int p0, Scalar* out) {
+  Pack m[Lines * kBlock / kPack] = {};
+  for (int k = 0; k < n; ++k) {
+    const Scalar* row = table + k * kPairsPadded + p0;
+    const Scalar wk = w[k];
+    for (int u = 0; u < Lines * kBlock / kPack; ++u) {
+      Pack c;
+      std::memcpy(&c, row + u * kPack, sizeof c);
+      m[u] += c * wk;
+    }
+  }
+  std::memcpy(out + p0, m, sizeof m);
+}
+
+// Four lines at a time, and the last four to seven together (seven lines are 14 Packs, which with
+// the broadcast still fit the 16 vector registers of AVX2).
+static void row_sums(const Scalar* table, int n, const Scalar* w, Scalar* out) {
+  int p0 = 0;
+  for (; kPairsPadded - p0 > 7 * kBlock; p0 += 4 * kBlock) row_sums_lines<4>(table, n, w, p0, out);
+  switch ((kPairsPadded - p0) / kBlock) {
+    case 7:
+      return row_sums_lines<7>(table, n, w, p0, out);
+    case 6:
+      return row_sums_lines<6>(table, n, w, p0, out);
+    case 5:
+      return row_sums_lines<5>(table, n, w, p0, out);
+    case 4:
+      return row_sums_lines<4>(table, n, w, p0, out);
+    case 3:
+      return row_sums_lines<3>(table, n, w, p0, out);
+    case 2:
+      return row_sums_lines<2>(table, n, w, p0, out);
+    default:
+      return row_sums_lines<1>(table, n, w, p0, out);
+  }
+}
+
 // Per pair p(i, j), i <= j: z_p = w q_i q_j, and the upper triangles of M3 and M4.
 struct PairTerms {
   alignas(64) Scalar z[kPairsPadded];
@@ -2934,19 +2976,8 @@ static void pair_terms(const Scalar* q, PairTerms& t) {
     t.z[p++] = q[l] * q[l];
   }
   for (int p = kPairs; p < kPairsPadded; ++p) t.z[p] = 0;
-  // M3 = C3(·,·,q): the r rows of C3ᵀ summed one cache line of pairs at a time, in registers.
-  for (int p0 = 0; p0 < kPairsPadded; p0 += kBlock) {
-    Pack m[kBlock / kPack] = {};
-    for (int k = 0; k < kR; ++k) {
-      const Scalar* column = kC3T + k * kPairsPadded + p0;
-      for (int u = 0; u < kBlock / kPack; ++u) {
-        Pack c;
-        std::memcpy(&c, column + u * kPack, sizeof c);
-        m[u] += c * q[k];
-      }
-    }
-    std::memcpy(t.m3 + p0, m, sizeof m);
-  }
+  // M3 = C3(·,·,q): the r rows of C3ᵀ times q_k, summed.
+  row_sums(kC3T, kR, q, t.m3);
   // M4 = C4(·,·,q,q): one pass over the packed rows, four rows of one length at a time; each row
   // gives its lower-triangle dot product to m4[p] and, as an axpy shared by the four, its
   // upper-triangle transpose to m4[0..p].
@@ -3029,10 +3060,19 @@ static void stiffness_from(const PairTerms& t, Scalar* K) {
 }
 
 // W = Σ_p z_p (½ K0_p + M3_p + M4_p): the quadratic form over the pairs.
+// The sum runs over Packs (z is zero in the padding) and then across the lanes: a chain of P
+// dependent additions would take longer than the rest of the call at small r.
 static Scalar energy_from(const PairTerms& t) {
-  Scalar w = 0;
-  for (int p = 0; p < kPairs; ++p) w += t.z[p] * (Scalar(0.5) * kK0Pairs[p] + t.m3[p] + t.m4[p]);
-  return w;
+  Pack w = {};
+  for (int p = 0; p < kPairsPadded; p += kPack) {
+    Pack z, k0, m3, m4;
+    std::memcpy(&z, t.z + p, sizeof z);
+    std::memcpy(&k0, kK0Pairs + p, sizeof k0);
+    std::memcpy(&m3, t.m3 + p, sizeof m3);
+    std::memcpy(&m4, t.m4 + p, sizeof m4);
+    w += z * (k0 * Scalar(0.5) + m3 + m4);
+  }
+  return stvk::lane_sum<Scalar>(w);
 }
 
 // f = (K0 + 3 M3 + 4 M4) q; also W(q) when energy is not null.

@@ -3,8 +3,9 @@
 unrolled: straight-line code with every coefficient a literal; exact zeros (in the target scalar)
           are pruned. Best for small r: no memory traffic, the compiler schedules it all.
 table:    coefficient tables (alignas(64)) in a .cpp and loops of compile-time trip count that
-          vectorize: M3 as a sum of C3 columns, M4 as one pass over the packed rows of the
-          symmetric pair table.
+          vectorize: M3 as a sum of C3 columns; M4 as a sum of the rows of the full pair table
+          while it fits in L1 (r <= DENSE_C4_MAX_R), above that one pass over the packed rows
+          of its lower triangle.
 auto:     unrolled for r <= AUTO_UNROLLED_MAX_R, table above. It depends on r only, so a build
           system can tell the output files before the precompute has run (see `--plan`).
 
@@ -25,6 +26,13 @@ AUTO_UNROLLED_MAX_R = 5
 # Straight-line code stops paying at about this many multiply-adds (g++ -O2 took 154 s and 2.5 GB
 # at 50,000); `auto` never gets near it, an explicit `unrolled` above it gets a warning.
 UNROLLED_TERM_WARNING = 10_000
+# The full (pairs x pairs) C4 table holds twice the numbers of its triangle but needs no axpy
+# back into M4, only sums of rows kept in registers. Timed on the bench scene (the fused force and
+# stiffness call, double, g++ 12 -O3 -march=native, best of 7 x 20,000 calls, both layouts
+# rendered from the same model) it is faster while it fits in this core's 48 KB L1: r = 10 0.246
+# against 0.337 µs, r = 11 (38 KB) 0.346 against 0.425; at r = 12 (50 KB) 0.572 against 0.546,
+# r = 13 0.86 against 0.70, r = 15 1.33 against 1.07.
+DENSE_C4_MAX_R = 11
 CACHE_LINE = 64
 PACK_BYTES = 32  # stvk::Pack (runtime/stvk/pack.hpp): the C4 rows are padded to whole Packs
 
@@ -135,6 +143,12 @@ def table_kernel(model, scalar):
     c3t = []
     for k in range(r):
         c3t.append([lit(model.C3[p * r + k]) for p in range(P)] + [zero] * (padded - P))
+    if r <= DENSE_C4_MAX_R:
+        # C4 in full: row s (= column s, the table is symmetric), zero-padded like K0 and C3.
+        c4 = [[lit(model.C4[packed_index(p, s)]) for s in range(P)] + [zero] * (padded - P)
+              for p in range(P)]
+        return {"block": block, "padded": padded, "k0": k0, "c3t": c3t, "c4": c4, "dense": True,
+                "c4_size": P * padded, "terms": P * r + P * P + P}
     # C4: row p of the packed lower triangle (s <= p), padded with zeros to whole Packs so every
     # row starts on a Pack boundary (no load crosses a cache line) with half the padding of whole
     # lines; the diagonal is halved because the one-pass kernel adds it twice (once in the row's
@@ -146,5 +160,5 @@ def table_kernel(model, scalar):
         row = row[:p] + [row[p] / 2]
         length = (p // pack + 1) * pack
         c4.append([lit(c) for c in row] + [zero] * (length - (p + 1)))
-    return {"block": block, "padded": padded, "k0": k0, "c3t": c3t, "c4": c4,
+    return {"block": block, "padded": padded, "k0": k0, "c3t": c3t, "c4": c4, "dense": False,
             "c4_size": sum(len(row) for row in c4), "terms": P * r + P * P + P}

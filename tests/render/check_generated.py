@@ -43,6 +43,8 @@ VARIANTS = [
      [("table", "double"), ("unrolled", "float")]),
     ("auto9", ["--r", "9", "--loads", "1", "--newton-iterations", "2"],
      [("auto", "double"), ("auto", "float")]),
+    # above forms.DENSE_C4_MAX_R: the table form's packed triangle of C4
+    ("triangle13", ["--r", "13", "--loads", "1"], [("table", "double"), ("table", "float")]),
 ]
 
 

@@ -195,6 +195,20 @@ class Rendering(Fixture):
         self.assertEqual(stvkc_render.render(small, "auto", "double")[1]["form"], "unrolled")
         self.assertEqual(stvkc_render.render(big, "auto", "double")[1]["form"], "table")
 
+    def test_table_c4_layout_threshold(self):
+        # The full C4 table up to forms.DENSE_C4_MAX_R, its packed triangle above.
+        r = forms.DENSE_C4_MAX_R
+        small = model_file.load(self.make("--r", str(r), name="small"))
+        big = model_file.load(self.make("--r", str(r + 1), name="big"))
+        small_cpp = stvkc_render.render(small, "table", "double")[0]["small.cpp"]
+        big_cpp = stvkc_render.render(big, "table", "double")[0]["big.cpp"]
+        P, padded = r * (r + 1) // 2, -(-(r * (r + 1) // 2) // 8) * 8
+        self.assertIn(f"constexpr int kC4Size = {P * padded};", small_cpp)
+        self.assertIn("kC4Full[kC4Size]", small_cpp)
+        self.assertNotIn("kC4Packed", small_cpp)
+        self.assertIn("kC4Packed[kC4Size]", big_cpp)
+        self.assertNotIn("kC4Full", big_cpp)
+
     def test_unrolled_prunes_exact_zeros(self):
         p = self.make("--zeros")
         m = model_file.load(p)
