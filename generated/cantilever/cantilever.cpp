@@ -6838,8 +6838,10 @@ static void pair_terms(const Scalar* q, PairTerms& t) {
   // upper-triangle transpose to m4[0..p].
   alignas(64) Scalar m4[kPairsPadded] = {};
   const Scalar* row = kC4Packed;
-  int p = 0;
-  for (; p + 4 <= kPairs; p += 4) {
+  // Constant bounds: with the remainder loop starting where the first one stopped, g++ 12 could
+  // not tell how far it runs and warned (-Waggressive-loop-optimizations).
+  constexpr int kGrouped = kPairs / 4 * 4;
+  for (int p = 0; p < kGrouped; p += 4) {
     const int length = (p / kPack + 1) * kPack;
     const Scalar* r0 = row;
     const Scalar* r1 = r0 + length;
@@ -6871,7 +6873,7 @@ static void pair_terms(const Scalar* q, PairTerms& t) {
     m4[p + 3] += stvk::lane_sum<Scalar>(d3);
     row += 4 * length;
   }
-  for (; p < kPairs; ++p) {
+  for (int p = kGrouped; p < kPairs; ++p) {
     const int length = (p / kPack + 1) * kPack;
     const Scalar zp = t.z[p];
     Pack d = {};

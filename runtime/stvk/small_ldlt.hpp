@@ -5,6 +5,15 @@
 // Eigen's general LLT makes longer. Without pivoting it is as stable as Cholesky for positive
 // definite matrices, and a pivot that is not positive (or not a number) means A is not one:
 // factor() then returns false and the caller falls back.
+// The column loop is unrolled in full, so that each column's few dependent operations overlap with
+// the next column's independent ones: g++ 12 left it rolled (bench_solve: 206 against 159 ns at
+// r = 10, 707 against 640 at 20; clang 14 unrolls it either way).
+#if defined(__GNUC__)  // also Clang
+#define STVK_SMALL_LDLT_UNROLL _Pragma("GCC unroll 32")
+#else
+#define STVK_SMALL_LDLT_UNROLL
+#endif
+
 namespace stvk::detail {
 
 inline constexpr int kSmallLdltMaxSize = 20;
@@ -15,6 +24,7 @@ class SmallLdlt {
   // a(i, j) for j <= i: the lower triangle of A (any matrix type with operator()).
   template <class Matrix>
   bool factor(const Matrix& a) {
+    STVK_SMALL_LDLT_UNROLL
     for (int j = 0; j < R; ++j) {
       Scalar d = a(j, j);
       for (int k = 0; k < j; ++k) d -= ld_[j][k] * l_[j][k];

@@ -180,7 +180,7 @@ def check(args):
                 if f.endswith(".cpp")]
         for cxx in args.cxx:
             exe = os.path.join(work, "driver_" + os.path.basename(cxx))
-            cmd = [cxx, "-std=c++20", "-O2", "-Wall", "-Wextra", "-Wpedantic", "-Werror",
+            cmd = [cxx, "-std=c++20", "-O3", "-Wall", "-Wextra", "-Wpedantic", "-Werror",
                    "-I", args.runtime, "-isystem", args.eigen, "-I", os.path.join(work, "gen"),
                    src] + cpps + ["-o", exe]
             proc = subprocess.run(cmd, capture_output=True, text=True)
