@@ -2,7 +2,7 @@
 // scene sha256 f30d8443b4b817cdd3c7d1d062220d49b8b6e96ecdcf613e578b472c5044bedb
 // mesh beam.msh sha256 59eb1bd07a3d6db2767f49a769dbad6f634c7aeac873e06849b794ca45e8d730
 // stvkc 0.1.0; r = 20, double (basis: modal_derivatives, 10 linear modes)
-// form auto: table for r > 5
+// form auto: table for r > 4
 // The coefficient tables of the table form and the loops over them; they live here, not in the
 // header, so that including the header stays cheap.
 #include "cantilever.hpp"

@@ -2,7 +2,7 @@
 // scene sha256 343aaa83ba4952ffd35c42fe9727cbd30efde48ca6ca4f0da05a2403ae4427f0
 // mesh bracket.msh sha256 0e2fab46f297887893b7b572620af67a7802253c35e3cc2d510abb211b91fb6e
 // stvkc 0.1.0; r = 16, double (basis: modal_derivatives, 8 linear modes)
-// form auto: table for r > 5
+// form auto: table for r > 4
 // The coefficient tables of the table form and the loops over them; they live here, not in the
 // header, so that including the header stays cheap.
 #include "lbracket.hpp"

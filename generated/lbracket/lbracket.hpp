@@ -2,7 +2,7 @@
 // scene sha256 343aaa83ba4952ffd35c42fe9727cbd30efde48ca6ca4f0da05a2403ae4427f0
 // mesh bracket.msh sha256 0e2fab46f297887893b7b572620af67a7802253c35e3cc2d510abb211b91fb6e
 // stvkc 0.1.0; r = 16, double (basis: modal_derivatives, 8 linear modes)
-// form auto: table for r > 5
+// form auto: table for r > 4
 #pragma once
 // The reduced StVK model of the scene: internal force f(q) = (K0 + 3 M3(q) + 4 M4(q)) q
 // and tangent stiffness K(q) = K0 + 6 M3(q) + 12 M4(q), with M3 = C3(·,·,q), M4 = C4(·,·,q,q)

@@ -17,12 +17,12 @@ m4_p), mirroring the upper triangle.
 """
 import literals
 
-# From bench/bench_runtime on the bench scene (beam_r<r>_<form>_<scalar>/step, medians of 3, g++ 12
-# -O3 -march=native, two runs on the shared machine): in double the unrolled step is faster at
-# r = 5 (0.231 vs 0.255 µs, 0.236 vs 0.294), the two are within 10 % at r = 6 (the runs disagree
-# on the order) and the table is faster from r = 7 (0.447 vs 0.574; at r = 8 0.570 vs 0.639); in
-# float they are within 10 % from r = 6 to 8, the table clearly ahead from r = 10.
-AUTO_UNROLLED_MAX_R = 5
+# From bench/bench_runtime on the bench scene (beam_r<r>_<form>_f64/step, medians of 3, g++ 12 -O3
+# -march=native, three runs on a quiet machine after the table form's C4 went to the full table
+# at small r): r = 3 table 0.047 µs against unrolled 0.052-0.054, r = 4 0.082 against 0.074-0.075,
+# r = 5 0.115-0.117 against 0.140-0.147, r = 6 0.16 against 0.23, r = 7 0.21 against 0.34. Below
+# r = 5 the two are within 15 % and swap places; from r = 5 the table is ahead by 20 % and more.
+AUTO_UNROLLED_MAX_R = 4
 # Straight-line code stops paying at about this many multiply-adds (g++ -O2 took 154 s and 2.5 GB
 # at 50,000); `auto` never gets near it, an explicit `unrolled` above it gets a warning.
 UNROLLED_TERM_WARNING = 10_000

@@ -6,8 +6,8 @@
 // definite matrices, and a pivot that is not positive (or not a number) means A is not one:
 // factor() then returns false and the caller falls back.
 // The column loop is unrolled in full, so that each column's few dependent operations overlap with
-// the next column's independent ones: g++ 12 left it rolled (bench_solve: 206 against 159 ns at
-// r = 10, 707 against 640 at 20; clang 14 unrolls it either way).
+// the next column's independent ones: g++ 12 left it rolled (bench_solve: 206 ns before and 176
+// after at r = 10, 730 and 628 at r = 20; clang 14 unrolls it either way).
 #if defined(__GNUC__)  // also Clang
 #define STVK_SMALL_LDLT_UNROLL _Pragma("GCC unroll 32")
 #else
