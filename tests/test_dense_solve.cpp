@@ -38,7 +38,8 @@ void expect_matches_llt(unsigned seed, double shift) {
 }
 
 TEST(DenseSpdSolve, SmallSizesMatchEigenLlt) {
-  static_assert(stvk::DenseSpdSolve<double, 20>::kSmall && !stvk::DenseSpdSolve<double, 21>::kSmall);
+  static_assert(stvk::DenseSpdSolve<double, 20>::kSmall &&
+                !stvk::DenseSpdSolve<double, 21>::kSmall);
   for (unsigned seed = 1; seed <= 5; ++seed) {
     expect_matches_llt<1>(seed, 1.0);
     expect_matches_llt<2>(seed, 1.0);

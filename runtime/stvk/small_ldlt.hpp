@@ -34,7 +34,7 @@ class SmallLdlt {
       for (int i = j + 1; i < R; ++i) {
         Scalar s = a(i, j);
         for (int k = 0; k < j; ++k) s -= ld_[i][k] * l_[j][k];
-        ld_[i][j] = s;        // l_ij d_j
+        ld_[i][j] = s;       // l_ij d_j
         l_[i][j] = s * inv;  // l_ij
       }
     }
