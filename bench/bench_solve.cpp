@@ -17,44 +17,53 @@
 
 namespace {
 
+// A positive definite matrix and a right-hand side, the same every run (Eigen's Random draws from
+// std::rand).
 template <class Scalar, int R>
-void solve(benchmark::State& state) {
+struct SpdProblem {
   using Matrix = Eigen::Matrix<Scalar, R, R>;
   using Vector = Eigen::Matrix<Scalar, R, 1>;
-  std::srand(1);  // Eigen's Random draws from std::rand: the same matrix every run
-  const Matrix B = Matrix::Random();
-  const Matrix A = B * B.transpose() + Scalar(R) * Matrix::Identity();
-  const Vector b = Vector::Random();
+  Matrix A;
+  Vector b;
+  SpdProblem() {
+    std::srand(1);
+    const Matrix B = Matrix::Random();
+    A = B * B.transpose() + Scalar(R) * Matrix::Identity();
+    b = Vector::Random();
+  }
+  double residual(const Vector& x) const {
+    return static_cast<double>((A * x - b).norm() / b.norm());
+  }
+};
+
+template <class Scalar, int R>
+void solve(benchmark::State& state) {
+  const SpdProblem<Scalar, R> p;
   stvk::DenseSpdSolve<Scalar, R> solver;
-  Vector x;
+  typename SpdProblem<Scalar, R>::Vector x;
   bool fallback = false;
   for (auto _ : state) {
-    x = b;
-    benchmark::DoNotOptimize(solver.solve(A, x, fallback));
+    x = p.b;
+    benchmark::DoNotOptimize(solver.solve(p.A, x, fallback));
     benchmark::ClobberMemory();
   }
   state.counters["fallback"] = fallback;
-  state.counters["residual"] = static_cast<double>((A * x - b).norm() / b.norm());
+  state.counters["residual"] = p.residual(x);
 }
 
 template <class Scalar, int R>
 void eigen_llt(benchmark::State& state) {
-  using Matrix = Eigen::Matrix<Scalar, R, R>;
-  using Vector = Eigen::Matrix<Scalar, R, 1>;
-  std::srand(1);
-  const Matrix B = Matrix::Random();
-  const Matrix A = B * B.transpose() + Scalar(R) * Matrix::Identity();
-  const Vector b = Vector::Random();
-  Eigen::LLT<Matrix> llt(R);
-  Vector x;
+  const SpdProblem<Scalar, R> p;
+  Eigen::LLT<typename SpdProblem<Scalar, R>::Matrix> llt(R);
+  typename SpdProblem<Scalar, R>::Vector x;
   for (auto _ : state) {
-    x = b;
-    llt.compute(A);
+    x = p.b;
+    llt.compute(p.A);
     llt.solveInPlace(x);
     benchmark::DoNotOptimize(x.data());
     benchmark::ClobberMemory();
   }
-  state.counters["residual"] = static_cast<double>((A * x - b).norm() / b.norm());
+  state.counters["residual"] = p.residual(x);
 }
 
 template <int R>

@@ -143,22 +143,22 @@ def table_kernel(model, scalar):
     c3t = []
     for k in range(r):
         c3t.append([lit(model.C3[p * r + k]) for p in range(P)] + [zero] * (padded - P))
-    if r <= DENSE_C4_MAX_R:
+    dense = r <= DENSE_C4_MAX_R
+    if dense:
         # C4 in full: row s (= column s, the table is symmetric), zero-padded like K0 and C3.
         c4 = [[lit(model.C4[packed_index(p, s)]) for s in range(P)] + [zero] * (padded - P)
               for p in range(P)]
-        return {"block": block, "padded": padded, "k0": k0, "c3t": c3t, "c4": c4, "dense": True,
-                "c4_size": P * padded, "terms": P * r + P * P + P}
-    # C4: row p of the packed lower triangle (s <= p), padded with zeros to whole Packs so every
-    # row starts on a Pack boundary (no load crosses a cache line) with half the padding of whole
-    # lines; the diagonal is halved because the one-pass kernel adds it twice (once in the row's
-    # dot product, once in its axpy). Halving is exact.
-    pack = PACK_BYTES // width
-    c4 = []
-    for p in range(P):
-        row = model.C4[p * (p + 1) // 2: p * (p + 1) // 2 + p + 1]
-        row = row[:p] + [row[p] / 2]
-        length = (p // pack + 1) * pack
-        c4.append([lit(c) for c in row] + [zero] * (length - (p + 1)))
-    return {"block": block, "padded": padded, "k0": k0, "c3t": c3t, "c4": c4, "dense": False,
+    else:
+        # C4: row p of the packed lower triangle (s <= p), padded with zeros to whole Packs so
+        # every row starts on a Pack boundary (no load crosses a cache line) with half the padding
+        # of whole lines; the diagonal is halved because the one-pass kernel adds it twice (once in
+        # the row's dot product, once in its axpy). Halving is exact.
+        pack = PACK_BYTES // width
+        c4 = []
+        for p in range(P):
+            row = model.C4[p * (p + 1) // 2: p * (p + 1) // 2 + p + 1]
+            row = row[:p] + [row[p] / 2]
+            length = (p // pack + 1) * pack
+            c4.append([lit(c) for c in row] + [zero] * (length - (p + 1)))
+    return {"block": block, "padded": padded, "k0": k0, "c3t": c3t, "c4": c4, "dense": dense,
             "c4_size": sum(len(row) for row in c4), "terms": P * r + P * P + P}

@@ -63,3 +63,5 @@ class SmallLdlt {
 };
 
 }  // namespace stvk::detail
+
+#undef STVK_SMALL_LDLT_UNROLL
