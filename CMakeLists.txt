@@ -31,6 +31,16 @@ if(STVKC_NATIVE)
   # Eigen 3.4 uses them; AVX2 with FMA measured no slower for this GEMM-bound work (r = 60
   # coefficients of the 10k-triangle bench scene: 3.4 s against 4.3 s with AVX-512).
   add_compile_options(-march=native -mno-avx512f)
+  # The generated table kernels use no Eigen and gain from the wider vectors: their .cpp gets
+  # AVX-512 back where the build machine has it (stvk_add_model, STVKC_KERNEL_OPTIONS).
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS -march=native)
+  check_cxx_source_compiles("#ifndef __AVX512F__\n#error no AVX-512\n#endif\nint main() {}"
+                            STVKC_NATIVE_HAS_AVX512)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(STVKC_NATIVE_HAS_AVX512)
+    set(STVKC_KERNEL_OPTIONS -mavx512f)
+  endif()
 endif()
 
 add_subdirectory(runtime)

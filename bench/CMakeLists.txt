@@ -15,8 +15,11 @@ target_compile_definitions(convergence_table PRIVATE STVKC_SOURCE_DIR="${PROJECT
 # bench_runtime's "fraction of limit". AVX2 + FMA intrinsics: only with the native build.
 if(STVKC_NATIVE)
   add_executable(machine_limits ${CMAKE_CURRENT_SOURCE_DIR}/machine_limits.cpp)
-  target_link_libraries(machine_limits PRIVATE nlohmann_json::nlohmann_json)
+  target_link_libraries(machine_limits PRIVATE nlohmann_json::nlohmann_json stvkc::runtime)
+  # The vectors of the generated kernels, so that the limits are theirs.
+  target_compile_options(machine_limits PRIVATE ${STVKC_KERNEL_OPTIONS})
   get_directory_property(_stvkc_bench_opts COMPILE_OPTIONS)
+  list(APPEND _stvkc_bench_opts ${STVKC_KERNEL_OPTIONS})
   string(JOIN " " _stvkc_bench_flags ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE} ${_stvkc_bench_opts})
   target_compile_definitions(machine_limits PRIVATE
     STVKC_COMPILE_FLAGS="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}: ${_stvkc_bench_flags}"

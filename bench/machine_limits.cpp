@@ -1,6 +1,8 @@
 // This machine's limits for one core, the yardsticks of bench_runtime's "fraction of limit":
-//   - peak FMA rate in double and float: independent FMA chains in AVX2 registers (12 accumulators
-//     against a latency of 4 cycles and 2 FMA pipes, so the pipes never wait on a result);
+//   - peak FMA rate in double and float: independent FMA chains in stvk::Pack registers, the
+//     vectors of the generated table kernels (compiled with the same STVKC_KERNEL_OPTIONS: 512 bits
+//     where the machine has AVX-512); 12 accumulators against a latency of 4 cycles and 2 FMA
+//     pipes, so the pipes never wait on a result;
 //   - read bandwidth from L1, L2, L3 and DRAM: streaming sums over buffers of 16 KB, 256 KB, 4 MB
 //     and 256 MB (plus 16 MB in L3, about the size of the largest generated table, r = 60 in
 //     double).
@@ -12,7 +14,6 @@
 //
 // Writes FILE (default build/bench/machine.json, next to the program) as JSON; bench_runtime
 // reads it from there unless given --machine=FILE.
-#include <immintrin.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -26,6 +27,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "stvk/pack.hpp"
 
 #if !defined(__AVX2__) || !defined(__FMA__)
 #error "machine_limits measures AVX2 + FMA: configure with STVKC_NATIVE=ON on an AVX2 machine"
@@ -83,48 +86,40 @@ Rate measure(Kernel&& kernel, double units_per_iteration, int runs, double min_s
 // folded by the compiler (a and b come from memory it cannot see through).
 constexpr int kChains = 12;
 
-__attribute__((noinline)) __m256d fma_chains_pd(long iterations, double a_in, double b_in) {
-  const __m256d a = _mm256_set1_pd(a_in), b = _mm256_set1_pd(b_in);
-  __m256d acc[kChains];
-  for (int k = 0; k < kChains; ++k) acc[k] = _mm256_set1_pd(0.01 * k);
+template <class Scalar>
+__attribute__((noinline)) Scalar fma_chains(long iterations, Scalar a, Scalar b) {
+  using Pack = stvk::Pack<Scalar>;
+  Pack acc[kChains];
+  for (int k = 0; k < kChains; ++k) acc[k] = Pack{} + Scalar(0.01) * static_cast<Scalar>(k);
   for (long it = 0; it < iterations; ++it) {
-    for (int k = 0; k < kChains; ++k) acc[k] = _mm256_fmadd_pd(acc[k], a, b);
+    for (int k = 0; k < kChains; ++k) acc[k] = acc[k] * a + b;
   }
-  __m256d s = acc[0];
-  for (int k = 1; k < kChains; ++k) s = _mm256_add_pd(s, acc[k]);
-  return s;
-}
-
-__attribute__((noinline)) __m256 fma_chains_ps(long iterations, float a_in, float b_in) {
-  const __m256 a = _mm256_set1_ps(a_in), b = _mm256_set1_ps(b_in);
-  __m256 acc[kChains];
-  for (int k = 0; k < kChains; ++k) acc[k] = _mm256_set1_ps(0.01f * k);
-  for (long it = 0; it < iterations; ++it) {
-    for (int k = 0; k < kChains; ++k) acc[k] = _mm256_fmadd_ps(acc[k], a, b);
-  }
-  __m256 s = acc[0];
-  for (int k = 1; k < kChains; ++k) s = _mm256_add_ps(s, acc[k]);
-  return s;
+  Pack s = acc[0];
+  for (int k = 1; k < kChains; ++k) s += acc[k];
+  return stvk::lane_sum<Scalar>(s);
 }
 
 // --- read bandwidth -----------------------------------------------------------------------------
-// A sum of the buffer into 8 independent 4-wide accumulators (32 doubles, 256 bytes an iteration):
-// two loads and two vaddpd a cycle is the AVX2 load limit here. (Measured alternatives: half the
+// A sum of the buffer into 8 independent Pack accumulators (8 Packs an iteration): two loads and
+// two vector adds a cycle is the load limit here. (Measured with AVX2 alternatives: half the
 // accumulators as vfmadd x · 1 + acc, 15 % slower in L1; 16 accumulators, the same.)
 __attribute__((noinline)) double sum_buffer(const double* x, std::size_t n, long passes) {
-  __m256d acc[8];
-  for (auto& a : acc) a = _mm256_setzero_pd();
+  using Pack = stvk::Pack<double>;
+  constexpr int kLanes = stvk::kPackSize<double>;
+  Pack acc[8] = {};
   for (long pass = 0; pass < passes; ++pass) {
-    for (std::size_t i = 0; i < n; i += 32) {
-      for (int k = 0; k < 8; ++k) acc[k] = _mm256_add_pd(acc[k], _mm256_load_pd(x + i + 4 * k));
+    for (std::size_t i = 0; i < n; i += 8 * kLanes) {
+      for (int k = 0; k < 8; ++k) {
+        Pack c;
+        std::memcpy(&c, x + i + kLanes * k, sizeof c);
+        acc[k] += c;
+      }
     }
     keep(acc[0]);  // one pass is not folded into the next
   }
-  __m256d s = _mm256_setzero_pd();
-  for (auto& a : acc) s = _mm256_add_pd(s, a);
-  double lanes[4];
-  _mm256_storeu_pd(lanes, s);
-  return lanes[0] + lanes[1] + lanes[2] + lanes[3];
+  Pack s = {};
+  for (auto& a : acc) s += a;
+  return stvk::lane_sum<double>(s);
 }
 
 struct Level {
@@ -183,10 +178,10 @@ int main(int argc, char** argv) {
   // 2 flops per FMA lane, kChains FMAs per iteration.
   volatile double a_pd = 0.9999999, b_pd = 1e-8;
   volatile float a_ps = 0.9999f, b_ps = 1e-5f;
-  const Rate fma_d = measure([&](long n) { keep(fma_chains_pd(n, a_pd, b_pd)); }, 2.0 * 4 * kChains,
-                             runs, min_seconds);
-  const Rate fma_f = measure([&](long n) { keep(fma_chains_ps(n, a_ps, b_ps)); }, 2.0 * 8 * kChains,
-                             runs, min_seconds);
+  const Rate fma_d = measure([&](long n) { keep(fma_chains<double>(n, a_pd, b_pd)); },
+                             2.0 * stvk::kPackSize<double> * kChains, runs, min_seconds);
+  const Rate fma_f = measure([&](long n) { keep(fma_chains<float>(n, a_ps, b_ps)); },
+                             2.0 * stvk::kPackSize<float> * kChains, runs, min_seconds);
 
   const Level levels[] = {{"L1", 16u << 10},
                           {"L2", 256u << 10},
@@ -196,7 +191,8 @@ int main(int argc, char** argv) {
   nlohmann::ordered_json bw = nlohmann::ordered_json::array();
   std::printf("machine limits, one core (%s); load average before: %s\n", cpu_name().c_str(),
               load_before.c_str());
-  std::printf("compiled with: %s\n\n", STVKC_COMPILE_FLAGS);
+  std::printf("compiled with: %s\nvectors: %d bits (stvk::Pack, as in the table kernels)\n\n",
+              STVKC_COMPILE_FLAGS, 8 * stvk::kPackBytes);
   std::printf("| limit | buffer | best | median |\n| --- | ---: | ---: | ---: |\n");
   std::printf("| FMA peak, double | registers | %.1f GFLOP/s | %.1f GFLOP/s |\n", fma_d.best * 1e-9,
               fma_d.median * 1e-9);
@@ -223,6 +219,7 @@ int main(int argc, char** argv) {
   nlohmann::ordered_json j;
   j["cpu"] = cpu_name();
   j["compile_flags"] = STVKC_COMPILE_FLAGS;
+  j["vector_bits"] = 8 * stvk::kPackBytes;
   j["runs"] = runs;
   j["load_average"] = {{"before", load_before}, {"after", load_after}};
   // As the OS reports them. Inside a VM the L3 may be the whole socket's; a core reads at L3 speed

@@ -16,6 +16,11 @@
 # scene can live in one program. The form is resolved at configure time (the renderer's `--plan`),
 # so the set of output files is known before anything runs.
 #
+# STVKC_KERNEL_OPTIONS, when set, are compile options for the emitted .cpp alone, where the table
+# kernels are: the stvkc build sets -mavx512f there on a machine that has it (its own code is built
+# without AVX-512, see CMakeLists.txt). Nothing else needs them; the kernels take the vector width
+# the .cpp is compiled for (runtime/stvk/pack.hpp).
+#
 # Works in the stvkc source tree (the in-tree stvkc, templates/ and generator/render/) and after
 # `cmake --install`, through find_package(stvkc) (the installed stvkc, templates and renderer).
 include_guard(GLOBAL)
@@ -162,6 +167,9 @@ function(stvk_add_model target)
   list(FILTER _cpp INCLUDE REGEX "\\.cpp$")
   if(_cpp)
     add_library(${target} STATIC ${_outputs})
+    if(STVKC_KERNEL_OPTIONS)
+      target_compile_options(${target} PRIVATE ${STVKC_KERNEL_OPTIONS})
+    endif()
     target_include_directories(${target} PUBLIC "${_dir}")
     target_link_libraries(${target} PUBLIC stvkc::runtime)
     target_compile_features(${target} PUBLIC cxx_std_20)

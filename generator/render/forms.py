@@ -34,7 +34,6 @@ UNROLLED_TERM_WARNING = 10_000
 # r = 13 0.86 against 0.70, r = 15 1.33 against 1.07.
 DENSE_C4_MAX_R = 11
 CACHE_LINE = 64
-PACK_BYTES = 32  # stvk::Pack (runtime/stvk/pack.hpp): the C4 rows are padded to whole Packs
 
 
 def pair_list(r):
@@ -149,16 +148,15 @@ def table_kernel(model, scalar):
         c4 = [[lit(model.C4[packed_index(p, s)]) for s in range(P)] + [zero] * (padded - P)
               for p in range(P)]
     else:
-        # C4: row p of the packed lower triangle (s <= p), padded with zeros to whole Packs so
-        # every row starts on a Pack boundary (no load crosses a cache line) with half the padding
-        # of whole lines; the diagonal is halved because the one-pass kernel adds it twice (once in
-        # the row's dot product, once in its axpy). Halving is exact.
-        pack = PACK_BYTES // width
+        # C4: row p of the packed lower triangle (s <= p), padded with zeros to whole cache lines
+        # so every row starts on one, whether stvk::Pack is 32 or 64 bytes (AVX2 or AVX-512: no
+        # load crosses a line either way); the diagonal is halved because the one-pass kernel adds
+        # it twice (once in the row's dot product, once in its axpy). Halving is exact.
         c4 = []
         for p in range(P):
             row = model.C4[p * (p + 1) // 2: p * (p + 1) // 2 + p + 1]
             row = row[:p] + [row[p] / 2]
-            length = (p // pack + 1) * pack
+            length = (p // block + 1) * block
             c4.append([lit(c) for c in row] + [zero] * (length - (p + 1)))
     return {"block": block, "padded": padded, "k0": k0, "c3t": c3t, "c4": c4, "dense": dense,
             "c4_size": sum(len(row) for row in c4), "terms": P * r + P * P + P}

@@ -1,6 +1,7 @@
 #pragma once
-// stvk::Pack<Scalar>: 32 bytes of Scalars with elementwise +, −, ×, a Scalar operand broadcast in
-// those, and [] for the lanes. The table-form kernels of generated models are written in it so
+// stvk::Pack<Scalar>: one vector register of Scalars (64 bytes where the translation unit is
+// compiled for AVX-512, else 32) with elementwise +, −, ×, a Scalar operand broadcast in those, and
+// [] for the lanes. The table-form kernels of generated models are written in it so
 // that the dot products and axpys over the coefficient rows keep their partial sums in registers:
 // written as plain loops, g++ 12 and clang 14 spilled the accumulators or reloaded every row
 // (bench_runtime measured the plain loops 1.5× slower at r = 10 and r = 30).
@@ -8,14 +9,22 @@
 // With GCC or Clang it is the compiler's vector extension type; elsewhere, or with
 // STVK_PORTABLE_KERNELS defined, a plain struct with the same operations. Kernels use Packs only
 // as local variables and move them to and from memory with std::memcpy, so no function's ABI
-// depends on the target's vector registers (-Wpsabi stays quiet without -mavx).
+// depends on the target's vector registers (-Wpsabi stays quiet without -mavx). The generated
+// tables are laid out in whole cache lines, so either width reads them.
 #include <cstring>
 
 namespace stvk {
 
+// Bytes per Pack: the widest vector the translation unit may use, at most one cache line.
+#if defined(__AVX512F__) && !defined(STVK_PORTABLE_KERNELS)
+inline constexpr int kPackBytes = 64;
+#else
+inline constexpr int kPackBytes = 32;
+#endif
+
 template <class Scalar>
 struct PortablePack {
-  static constexpr int kSize = 32 / static_cast<int>(sizeof(Scalar));
+  static constexpr int kSize = kPackBytes / static_cast<int>(sizeof(Scalar));
   Scalar lane[kSize];
 
   Scalar& operator[](int i) { return lane[i]; }
@@ -45,11 +54,11 @@ template <class Scalar>
 struct PackOf;
 template <>
 struct PackOf<double> {
-  typedef double type __attribute__((vector_size(32)));
+  typedef double type __attribute__((vector_size(kPackBytes)));
 };
 template <>
 struct PackOf<float> {
-  typedef float type __attribute__((vector_size(32)));
+  typedef float type __attribute__((vector_size(kPackBytes)));
 };
 #else
 template <class Scalar>
@@ -64,7 +73,7 @@ using Pack = typename detail::PackOf<Scalar>::type;
 
 // Scalars per Pack.
 template <class Scalar>
-inline constexpr int kPackSize = 32 / static_cast<int>(sizeof(Scalar));
+inline constexpr int kPackSize = kPackBytes / static_cast<int>(sizeof(Scalar));
 
 // The lanes of a Pack summed as a tree, in a fixed order (by reference: no vector ABI).
 template <class Scalar>

@@ -47,6 +47,19 @@ VARIANTS = [
     ("triangle13", ["--r", "13", "--loads", "1"], [("table", "double"), ("table", "float")]),
 ]
 
+# Each compiler builds the generated .cpp files (the table kernels) twice: for the baseline x86-64
+# (stvk::Pack is 32 bytes, which the compiler splits into SSE halves) and for x86-64-v4, where it
+# is one 64-byte AVX-512 register.
+ARCHES = [("baseline", []), ("x86-64-v4", ["-march=x86-64-v4"])]
+
+
+def cpu_has(flag):
+    try:
+        with open("/proc/cpuinfo") as f:
+            return any(line.startswith("flags") and flag in line.split() for line in f)
+    except OSError:
+        return False
+
 
 def reference(model, q):
     """f, K (row-major), W of the model file's polynomial at q, by the full tensors."""
@@ -179,25 +192,60 @@ def check(args):
         cpps = [os.path.join(work, "gen", f) for v in variants for f in v["files"]
                 if f.endswith(".cpp")]
         for cxx in args.cxx:
-            exe = os.path.join(work, "driver_" + os.path.basename(cxx))
-            cmd = [cxx, "-std=c++20", "-O3", "-Wall", "-Wextra", "-Wpedantic", "-Werror",
-                   "-I", args.runtime, "-isystem", args.eigen, "-I", os.path.join(work, "gen"),
-                   src] + cpps + ["-o", exe]
-            proc = subprocess.run(cmd, capture_output=True, text=True)
-            if proc.returncode != 0:
-                failures.append(f"{cxx}: compile failed:\n{' '.join(cmd)}\n{proc.stderr[-6000:]}")
-                continue
-            run = subprocess.run([exe], capture_output=True, text=True)
-            if run.returncode != 0:
-                failures.append(f"{cxx}: driver exited {run.returncode}: {run.stderr}")
-                continue
-            failures += compare(cxx, variants, run.stdout)
+            failures += compile_and_compare(cxx, args, work, src, cpps, variants)
     finally:
         if args.keep:
             print(f"kept {work}")
         else:
             shutil.rmtree(work, ignore_errors=True)
     return failures
+
+
+def compile_and_compare(cxx, args, work, src, cpps, variants):
+    """The driver (steppers, Eigen) once for the baseline; the generated .cpp files, where the
+    table kernels are, once per entry of ARCHES, as stvk_add_model builds them on an AVX-512
+    machine; each link run and compared."""
+    base = [cxx, "-std=c++20", "-O3", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-I",
+            args.runtime, "-isystem", args.eigen, "-I", os.path.join(work, "gen")]
+    tag = os.path.basename(cxx)
+
+    def compile_(source, flags, what):
+        obj = os.path.join(work, f"{what}_{tag}.o")
+        cmd = base + flags + ["-c", source, "-o", obj]
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        if proc.returncode != 0:
+            return None, f"{cxx}: compile failed:\n{' '.join(cmd)}\n{proc.stderr[-6000:]}"
+        return obj, None
+
+    driver_obj, err = compile_(src, [], "driver")
+    if err:
+        return [err]
+    bad = []
+    for arch, arch_flags in ARCHES:
+        build = f"{cxx} ({arch} kernels)"
+        objs = []
+        for i, cpp in enumerate(cpps):
+            obj, err = compile_(cpp, arch_flags, f"model{i}_{arch}")
+            if err:
+                bad.append(f"{build}: {err}")
+            objs.append(obj)
+        if None in objs:
+            continue
+        exe = os.path.join(work, f"driver_{tag}_{arch}")
+        link = subprocess.run([cxx, driver_obj] + objs + ["-o", exe], capture_output=True,
+                              text=True)
+        if link.returncode != 0:
+            bad.append(f"{build}: link failed: {link.stderr[-3000:]}")
+            continue
+        if arch == "x86-64-v4" and not cpu_has("avx512f"):
+            print(f"{build}: compiled; not run, this CPU has no AVX-512")
+            continue
+        run = subprocess.run([exe], capture_output=True, text=True)
+        if run.returncode != 0:
+            bad.append(f"{build}: driver exited {run.returncode}: {run.stderr}")
+            continue
+        bad += compare(build, variants, run.stdout)
+    return bad
 
 
 def leave_out_checks(variants):
@@ -303,7 +351,8 @@ def main():
     if failures:
         return 1
     print(f"ok: {len(VARIANTS)} synthetic models, both forms and scalars, compiled warning-free "
-          f"with {', '.join(args.cxx)} and equal to the reference")
+          f"with {', '.join(args.cxx)} (kernels for {' and '.join(a for a, _ in ARCHES)}) and "
+          f"equal to the reference")
     return 0
 
 
