@@ -7,6 +7,7 @@
 // header, so that including the header stays cheap.
 #include "cantilever.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 #include "stvk/pack.hpp"
@@ -6801,32 +6802,42 @@ constexpr int kPack = stvk::kPackSize<Scalar>;
 // a time.
 static_assert(kBlock % kPack == 0 && kPack % 4 == 0);
 
-// out = Σ_k w_k table[k] over n rows of kPairsPadded numbers, Packs vectors of the sum at a
-// time in registers, each sum in the order of k (so the result does not depend on the Pack width).
-template <int Packs>
-static void row_sums_packs(const Scalar* table, int n, const Scalar* w, int p0, Scalar* out) {
-  Pack m[Packs] = {};
-  for (int k = 0; k < n; ++k) {
+// out = Σ_k w_k table[k] over N rows of kPairsPadded numbers, Packs vectors of the sum at a time
+// in registers. Eight chains of FMAs keep both FMA units busy through each one's latency (4
+// cycles): with fewer Packs than that the rows are dealt round-robin to Ways sets of sums, added in
+// order at the end, so each sum still has one fixed order.
+template <int N, int Packs>
+static void row_sums_packs(const Scalar* table, const Scalar* w, int p0, Scalar* out) {
+  constexpr int kWays = std::min(N, (8 + Packs - 1) / Packs);
+  constexpr int kHead = N / kWays * kWays;
+  Pack m[kWays][Packs] = {};
+  const auto add_row = [&](int k, Pack* sums) {
     const Scalar* row = table + k * kPairsPadded + p0;
     const Scalar wk = w[k];
     for (int u = 0; u < Packs; ++u) {
       Pack c;
       std::memcpy(&c, row + u * kPack, sizeof c);
-      m[u] += c * wk;
+      sums[u] += c * wk;
     }
+  };
+  for (int k = 0; k < kHead; k += kWays) {
+    for (int v = 0; v < kWays; ++v) add_row(k + v, m[v]);
   }
-  std::memcpy(out + p0, m, sizeof m);
+  for (int k = kHead; k < N; ++k) add_row(k, m[k - kHead]);
+  for (int v = 1; v < kWays; ++v) {
+    for (int u = 0; u < Packs; ++u) m[0][u] += m[v][u];
+  }
+  std::memcpy(out + p0, m[0], sizeof m[0]);
 }
 
-// Eight Packs at a time: enough independent sums to keep both FMA units busy through each one's
-// latency (two at a time leave them idle three cycles in four). The last 8 to 15 go together:
-// with AVX2 the count is even (a line is two Packs), and 14 with the broadcast still fit its 16
-// vector registers; AVX-512 has 32.
-static void row_sums(const Scalar* table, int n, const Scalar* w, Scalar* out) {
+// Eight Packs at a time, and the last 8 to 15 together: with AVX2 the count is even (a line is two
+// Packs), and 14 with the broadcast still fit its 16 vector registers; AVX-512 has 32.
+template <int N>
+static void row_sums(const Scalar* table, const Scalar* w, Scalar* out) {
   constexpr int kPacks = kPairsPadded / kPack;
   constexpr int kHead = kPacks < 16 ? 0 : (kPacks / 8 - 1) * 8;
-  for (int p0 = 0; p0 < kHead * kPack; p0 += 8 * kPack) row_sums_packs<8>(table, n, w, p0, out);
-  row_sums_packs<kPacks - kHead>(table, n, w, kHead * kPack, out);
+  for (int p0 = 0; p0 < kHead * kPack; p0 += 8 * kPack) row_sums_packs<N, 8>(table, w, p0, out);
+  row_sums_packs<N, kPacks - kHead>(table, w, kHead * kPack, out);
 }
 
 // Per pair p(i, j), i <= j: z_p = w q_i q_j, and the upper triangles of M3 and M4.
@@ -6844,7 +6855,7 @@ static void pair_terms(const Scalar* q, PairTerms& t) {
   }
   for (int p = kPairs; p < kPairsPadded; ++p) t.z[p] = 0;
   // M3 = C3(·,·,q): the r rows of C3ᵀ times q_k, summed.
-  row_sums(kC3T, kR, q, t.m3);
+  row_sums<kR>(kC3T, q, t.m3);
   // M4 = C4(·,·,q,q): one pass over the packed rows, four rows of one length at a time; each row
   // gives its lower-triangle dot product to m4[p] and, as an axpy shared by the four, its
   // upper-triangle transpose to m4[0..p].

@@ -12,6 +12,7 @@
 // depends on the target's vector registers (-Wpsabi stays quiet without -mavx). The generated
 // tables are laid out in whole cache lines, so either width reads them.
 #include <cstring>
+#include <utility>
 
 namespace stvk {
 
@@ -75,14 +76,36 @@ using Pack = typename detail::PackOf<Scalar>::type;
 template <class Scalar>
 inline constexpr int kPackSize = kPackBytes / static_cast<int>(sizeof(Scalar));
 
-// The lanes of a Pack summed as a tree, in a fixed order (by reference: no vector ABI).
+namespace detail {
+#if (defined(__GNUC__) || defined(__clang__)) && !defined(STVK_PORTABLE_KERNELS)
+// v's 2n lanes folded in halves, low + high, down to one: shuffles within the registers, where a
+// trip through memory costs a store-forwarding stall per Pack.
+template <class Scalar, class V, std::size_t... I>
+inline Scalar fold_lanes(const V& v, std::index_sequence<I...>) {
+  if constexpr (sizeof...(I) == 1) {
+    return v[0] + v[1];
+  } else {
+    const auto half = __builtin_shufflevector(v, v, I...) +
+                      __builtin_shufflevector(v, v, (I + sizeof...(I))...);
+    return fold_lanes<Scalar>(half, std::make_index_sequence<sizeof...(I) / 2>{});
+  }
+}
+#endif
+}  // namespace detail
+
+// The lanes of a Pack summed as a tree in a fixed order: the high half added to the low half,
+// again and again (by reference: no vector ABI).
 template <class Scalar>
 inline Scalar lane_sum(const Pack<Scalar>& v) {
+#if (defined(__GNUC__) || defined(__clang__)) && !defined(STVK_PORTABLE_KERNELS)
+  return detail::fold_lanes<Scalar>(v, std::make_index_sequence<kPackSize<Scalar> / 2>{});
+#else
   Scalar s[kPackSize<Scalar>];
   std::memcpy(s, &v, sizeof s);
   for (int w = kPackSize<Scalar> / 2; w > 0; w /= 2)
     for (int i = 0; i < w; ++i) s[i] += s[i + w];
   return s[0];
+#endif
 }
 
 }  // namespace stvk
