@@ -133,13 +133,12 @@ std::optional<C4Layout> generated_c4_layout(const std::string& source) {
 
 // The table form's layout (templates/force_table.j2): K0 and C3 rows padded to whole cache
 // lines; C4 either in full with rows padded like them, or its packed lower triangle with rows
-// padded to whole 32-byte Packs.
+// padded to whole lines too.
 double table_bytes(const ModelInfo& info, Op op) {
   const long r = info.r, P = num_pairs(info.r), block = 64 / info.scalar_bytes;
-  const long pack = 32 / info.scalar_bytes;
   const long padded = (P + block - 1) / block * block;
   long triangle = 0;
-  for (long p = 0; p < P; ++p) triangle += (p / pack + 1) * pack;
+  for (long p = 0; p < P; ++p) triangle += (p / block + 1) * block;
   long c4 = triangle;
   static std::map<std::string, long> from_source;
   if (!info.source.empty()) {
