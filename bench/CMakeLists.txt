@@ -12,7 +12,8 @@ target_link_libraries(convergence_table PRIVATE stvkc_core)
 target_compile_definitions(convergence_table PRIVATE STVKC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # This machine's FMA peak and cache/DRAM read bandwidth (one core), written as JSON for
-# bench_runtime's "fraction of limit". AVX2 + FMA intrinsics: only with the native build.
+# bench_runtime's "fraction of limit", in the vectors of the table kernels: only with the native
+# build (it needs at least AVX2 and FMA).
 if(STVKC_NATIVE)
   add_executable(machine_limits ${CMAKE_CURRENT_SOURCE_DIR}/machine_limits.cpp)
   target_link_libraries(machine_limits PRIVATE nlohmann_json::nlohmann_json stvkc::runtime)
