@@ -6800,7 +6800,7 @@ using Pack = stvk::Pack<Scalar>;
 constexpr int kPack = stvk::kPackSize<Scalar>;
 // The C4 rows p of one group p / kBlock have the same length, and the M4 pass takes them four at
 // a time.
-static_assert(kBlock % kPack == 0 && kPack % 4 == 0);
+static_assert(kBlock % kPack == 0 && kBlock % 4 == 0);
 
 // out = Σ_k w_k table[k] over N rows of kPairsPadded numbers, Packs vectors of the sum at a time
 // in registers. Eight chains of FMAs keep both FMA units busy through each one's latency (4

@@ -85,8 +85,8 @@ inline Scalar fold_lanes(const V& v, std::index_sequence<I...>) {
   if constexpr (sizeof...(I) == 1) {
     return v[0] + v[1];
   } else {
-    const auto half = __builtin_shufflevector(v, v, I...) +
-                      __builtin_shufflevector(v, v, (I + sizeof...(I))...);
+    const auto half =
+        __builtin_shufflevector(v, v, I...) + __builtin_shufflevector(v, v, (I + sizeof...(I))...);
     return fold_lanes<Scalar>(half, std::make_index_sequence<sizeof...(I) / 2>{});
   }
 }
