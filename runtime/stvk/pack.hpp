@@ -14,6 +14,13 @@
 #include <cstring>
 #include <utility>
 
+// Packs are the compiler's vector extension type (and lane sums its shuffles) where it has them.
+#if (defined(__GNUC__) || defined(__clang__)) && !defined(STVK_PORTABLE_KERNELS)
+#define STVK_PACK_VECTOR_EXTENSION 1
+#else
+#define STVK_PACK_VECTOR_EXTENSION 0
+#endif
+
 namespace stvk {
 
 // Bytes per Pack: the widest vector the translation unit may use, at most one cache line.
@@ -50,7 +57,7 @@ struct PortablePack {
 };
 
 namespace detail {
-#if (defined(__GNUC__) || defined(__clang__)) && !defined(STVK_PORTABLE_KERNELS)
+#if STVK_PACK_VECTOR_EXTENSION
 template <class Scalar>
 struct PackOf;
 template <>
@@ -77,7 +84,7 @@ template <class Scalar>
 inline constexpr int kPackSize = kPackBytes / static_cast<int>(sizeof(Scalar));
 
 namespace detail {
-#if (defined(__GNUC__) || defined(__clang__)) && !defined(STVK_PORTABLE_KERNELS)
+#if STVK_PACK_VECTOR_EXTENSION
 // v's 2n lanes folded in halves, low + high, down to one: shuffles within the registers, where a
 // trip through memory costs a store-forwarding stall per Pack.
 template <class Scalar, class V, std::size_t... I>
@@ -97,7 +104,7 @@ inline Scalar fold_lanes(const V& v, std::index_sequence<I...>) {
 // again and again (by reference: no vector ABI).
 template <class Scalar>
 inline Scalar lane_sum(const Pack<Scalar>& v) {
-#if (defined(__GNUC__) || defined(__clang__)) && !defined(STVK_PORTABLE_KERNELS)
+#if STVK_PACK_VECTOR_EXTENSION
   return detail::fold_lanes<Scalar>(v, std::make_index_sequence<kPackSize<Scalar> / 2>{});
 #else
   Scalar s[kPackSize<Scalar>];
@@ -109,3 +116,5 @@ inline Scalar lane_sum(const Pack<Scalar>& v) {
 }
 
 }  // namespace stvk
+
+#undef STVK_PACK_VECTOR_EXTENSION
