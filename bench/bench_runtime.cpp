@@ -109,8 +109,8 @@ int k0_reads(Op op) {
   return 1;
 }
 
-// What a generated table-form .cpp says of its C4 table: kC4Size, and whether it is the full
-// (pairs × pairs) table (kC4Full) or its packed lower triangle.
+// What a generated table-form .cpp says of its C4 table (templates/tables.j2): its size, and
+// whether it is the full (pairs × pairs) table or its packed lower triangle.
 struct C4Layout {
   long size = 0;
   bool full = false;
@@ -119,19 +119,19 @@ struct C4Layout {
 std::optional<C4Layout> generated_c4_layout(const std::string& source) {
   std::ifstream in(source);
   std::string line;
-  static const std::regex pattern(R"(constexpr int kC4Size = (\d+);)");
+  static const std::regex pattern(R"(Kernel::kC4Size == (\d+),)");
   std::smatch m;
   std::optional<C4Layout> layout;
   bool full = false;
   while (std::getline(in, line)) {
     if (std::regex_search(line, m, pattern)) layout = C4Layout{std::stol(m[1]), false};
-    if (line.find("kC4Full[kC4Size]") != std::string::npos) full = true;
+    if (line.find("stvk::C4Layout::full,") != std::string::npos) full = true;
   }
   if (layout) layout->full = full;
   return layout;
 }
 
-// The table form's layout (templates/force_table.j2): K0 and C3 rows padded to whole cache
+// The table form's layout (runtime/stvk/table_layout.hpp): K0 and C3 rows padded to whole cache
 // lines; C4 either in full with rows padded like them, or its packed lower triangle with rows
 // padded to whole lines too.
 double table_bytes(const ModelInfo& info, Op op) {
@@ -149,7 +149,7 @@ double table_bytes(const ModelInfo& info, Op op) {
       if (!layout) {
         fmt::print(stderr,
                    "bench_runtime: no kC4Size in {}; assuming the packed triangle of "
-                   "templates/force_table.j2 ({} numbers)\n",
+                   "stvk/table_layout.hpp ({} numbers)\n",
                    info.source, triangle);
       } else if (layout->size != expect) {
         fmt::print(stderr,

@@ -10,6 +10,7 @@
 #include "reduced/pairs.hpp"
 #include "reduced/reduced_model.hpp"
 #include "reduced/reference_evaluator.hpp"
+#include "stvk/model_contract.hpp"
 
 namespace stvkc {
 
@@ -74,5 +75,8 @@ class DenseModel {
   const ReducedModel* m_;
   std::shared_ptr<Data> d_;  // shared scratch: copies of the model (the stepper's) share it
 };
+
+static_assert(stvk::ImplicitModel<DenseModel> && stvk::HasLoads<DenseModel> &&
+              stvk::HasStiffness<DenseModel>);
 
 }  // namespace stvkc

@@ -140,7 +140,7 @@ function(stvk_add_model target)
   foreach(_f IN LISTS _files)
     list(APPEND _outputs "${_dir}/${_f}")
   endforeach()
-  # The renderer resolves the form again (so the preamble says why: "form auto: table for r > 8")
+  # The renderer resolves the form again (so the preamble says why: "form auto: table for r > 4")
   # and fails if that is not the planned one, rather than leave a planned output unwritten.
   set(_render_args "${_model}" -o "${_dir}" --expect-form "${_form}"
                    --templates "${STVKC_TEMPLATES_DIR}" --quiet)
@@ -171,7 +171,9 @@ function(stvk_add_model target)
       target_compile_options(${target} PRIVATE ${STVKC_KERNEL_OPTIONS})
     endif()
     target_include_directories(${target} PUBLIC "${_dir}")
-    target_link_libraries(${target} PUBLIC stvkc::runtime)
+    # The .cpp compiles against the kernels alone (no Eigen: an #include of it fails there); what
+    # links the model gets the whole runtime, steppers and Eigen included.
+    target_link_libraries(${target} PRIVATE stvkc::kernels INTERFACE stvkc::runtime)
     target_compile_features(${target} PUBLIC cxx_std_20)
   else()
     # Header only: the sources make the INTERFACE library a build target that generates them.
@@ -194,7 +196,8 @@ if(PROJECT_NAME STREQUAL "stvkc" AND CMAKE_CURRENT_LIST_DIR STREQUAL "${PROJECT_
     set(_cmake_dir "${CMAKE_INSTALL_LIBDIR}/cmake/stvkc")
     set(_share "${CMAKE_INSTALL_DATADIR}/stvkc")
     set_target_properties(stvk_runtime PROPERTIES EXPORT_NAME runtime)
-    install(TARGETS stvk_runtime stvkc EXPORT stvkcTargets
+    set_target_properties(stvk_kernels PROPERTIES EXPORT_NAME kernels)
+    install(TARGETS stvk_kernels stvk_runtime stvkc EXPORT stvkcTargets
             RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
     install(DIRECTORY "${PROJECT_SOURCE_DIR}/runtime/stvk" DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
             FILES_MATCHING PATTERN "*.hpp")

@@ -32,7 +32,7 @@ set_tests_properties(render_compile PROPERTIES TIMEOUT 1200)
 file(GLOB STVKC_GOLDEN_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/*/*.cpp)
 add_library(stvkc_golden_models STATIC ${STVKC_GOLDEN_SOURCES})
 target_include_directories(stvkc_golden_models PUBLIC ${PROJECT_SOURCE_DIR}/generated)
-target_link_libraries(stvkc_golden_models PUBLIC stvkc::runtime)
+target_link_libraries(stvkc_golden_models PRIVATE stvkc::kernels INTERFACE stvkc::runtime)
 target_compile_options(stvkc_golden_models PRIVATE -Werror)
 # Variants rendered at build time by stvk_add_model: float, and a cut to r = 6 in both forms from
 # the committed model file; the lbracket scene through the whole precompute.

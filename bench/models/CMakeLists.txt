@@ -10,8 +10,12 @@
 # Each model is precomputed from the scene at build time (1 s at r = 10, 9 s at r = 60). Every
 # model gets a registration file (register_model.cpp.in) compiled into bench_runtime, so an
 # unrolled model's header is compiled in a translation unit of its own.
-set(STVKC_BENCH_TABLE_SIZES 3 4 5 6 7 8 10 11 12 15 20 30 40 60)
-set(STVKC_BENCH_UNROLLED_SIZES 3 4 5 6 7 8 10 15 20)
+# Cache variables, so that one comparison can build a few (-DSTVKC_BENCH_TABLE_SIZES="10;30;60"
+# -DSTVKC_BENCH_UNROLLED_SIZES=).
+set(STVKC_BENCH_TABLE_SIZES 3 4 5 6 7 8 10 11 12 15 20 30 40 60 CACHE STRING
+    "r of the table-form bench models")
+set(STVKC_BENCH_UNROLLED_SIZES 3 4 5 6 7 8 10 15 20 CACHE STRING
+    "r of the unrolled bench models")
 set(_scene ${PROJECT_SOURCE_DIR}/examples/bench/scene.toml)
 
 set(_register_dir ${CMAKE_CURRENT_BINARY_DIR}/register)

@@ -3,29 +3,22 @@
 // mesh bracket.msh sha256 0e2fab46f297887893b7b572620af67a7802253c35e3cc2d510abb211b91fb6e
 // stvkc 0.1.0; r = 16, double (basis: modal_derivatives, 8 linear modes)
 // form auto: table for r > 4
-// The coefficient tables of the table form and the loops over them; they live here, not in the
+// The coefficient tables of the table form, fed to stvk::TableKernel; they live here, not in the
 // header, so that including the header stays cheap.
-#include "lbracket.hpp"
-
-#include <algorithm>
-#include <cstring>
-
-#include "stvk/pack.hpp"
+#include "lbracket_model.hpp"
+#include "stvk/table_kernel.hpp"
 
 namespace stvk::models::lbracket {
+namespace {
 
 using Scalar = Model::Scalar;
-constexpr int kR = Model::r;
-constexpr int kPairs = kR * (kR + 1) / 2;
-// Numbers per cache line: the K0, C3 and C4 rows below start on one and are padded to whole lines;
-// the loops run over Packs (stvk/pack.hpp), so each sum has a fixed order and no -ffast-math is
-// needed.
-constexpr int kBlock = 64 / static_cast<int>(sizeof(Scalar));
-constexpr int kPairsPadded = (kPairs + kBlock - 1) / kBlock * kBlock;
-constexpr int kC4Size = 9792;
+struct Unit;  // keeps this file's kernel to itself (stvk/table_kernel.hpp)
+using Kernel = stvk::TableKernel<Scalar, Model::r, stvk::C4Layout::packed_triangle, Unit>;
+static_assert(Kernel::kPairsPadded == 136 && Kernel::kC4Size == 9792,
+              "the tables below are laid out for another stvk/table_layout.hpp");
 
 // K0 = Uᵀ K(0) U over the pairs: entry p(i, j) is K0_ij (upper triangle), zero-padded.
-alignas(64) static const Scalar kK0Pairs[kPairsPadded] = {
+alignas(64) const Scalar kK0Pairs[Kernel::kPairsPadded] = {
     761163.8166443552, -1034243.4974759044, 1424323.777820051, 1041357.0391683081,
     -1435530.0027031098, 1483092.6422799646, 792025.2681469552, -1277393.9104105316,
     1327924.9784432966, 3589499.5749827605, 312993.6096190155, -649146.4157305125,
@@ -61,9 +54,8 @@ alignas(64) static const Scalar kK0Pairs[kPairsPadded] = {
     9823640.163305275, -4750265.55202421, 754175.2174991854, 18203037.940764166,
 };
 
-// C3 transposed: row k is column k of the (pairs × r) table C3_(ij)k, zero-padded to
-// kPairsPadded, so M3 = C3(·,·,q) is a sum of r rows.
-alignas(64) static const Scalar kC3T[kR * kPairsPadded] = {
+// C3 transposed: row k is column k of the (pairs × r) table C3_(ij)k, zero-padded.
+alignas(64) const Scalar kC3T[Model::r * Kernel::kPairsPadded] = {
     2494683.809289271, -1416689.311480577, 1351589.835612772, 3446553.4735179595,
     -2125935.105783127, 5503611.514666361, 917262.5405667722, -1388057.9170530841,
     2220708.647128999, 3825569.6361994403, 1260610.665258268, -1139216.0686586057,
@@ -599,10 +591,9 @@ alignas(64) static const Scalar kC3T[kR * kPairsPadded] = {
     -94192636.55493158,
 };
 
-// C4_(ij)(kl), the symmetric (pairs × pairs) table: row p holds s = 0..p (lower triangle packed
-// by rows), zero-padded to whole lines, with the diagonal entry halved because the one-pass
-// kernel adds it from both triangles.
-alignas(64) static const Scalar kC4Packed[kC4Size] = {
+// C4_(ij)(kl), the symmetric (pairs × pairs) table: row p holds s = 0..p with the diagonal entry
+// halved, zero-padded to whole cache lines.
+alignas(64) const Scalar kC4Packed[Kernel::kC4Size] = {
     2135021.6750320317, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     -732172.630608657, 875538.7792864441, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     1751077.5585728881, -839770.8913778625, 2883444.2419750714, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -2929,195 +2920,20 @@ alignas(64) static const Scalar kC4Packed[kC4Size] = {
     3485200432.4638658,
 };
 
-using Pack = stvk::Pack<Scalar>;
-constexpr int kPack = stvk::kPackSize<Scalar>;
-// The C4 rows p of one group p / kBlock have the same length, and the M4 pass takes them four at
-// a time.
-static_assert(kBlock % kPack == 0 && kBlock % 4 == 0);
+constexpr stvk::Tables<Scalar> kTables{kK0Pairs, kC3T, kC4Packed};
 
-// out = Σ_k w_k table[k] over N rows of kPairsPadded numbers, Packs vectors of the sum at a time
-// in registers. Eight chains of FMAs keep both FMA units busy through each one's latency (4
-// cycles): with fewer Packs than that the rows are dealt round-robin to Ways sets of sums, added in
-// order at the end, so each sum still has one fixed order.
-template <int N, int Packs>
-static void row_sums_packs(const Scalar* table, const Scalar* w, int p0, Scalar* out) {
-  constexpr int kWays = std::min(N, (8 + Packs - 1) / Packs);
-  constexpr int kHead = N / kWays * kWays;
-  Pack m[kWays][Packs] = {};
-  const auto add_row = [&](int k, Pack* sums) {
-    const Scalar* row = table + k * kPairsPadded + p0;
-    const Scalar wk = w[k];
-    for (int u = 0; u < Packs; ++u) {
-      Pack c;
-      std::memcpy(&c, row + u * kPack, sizeof c);
-      sums[u] += c * wk;
-    }
-  };
-  for (int k = 0; k < kHead; k += kWays) {
-    for (int v = 0; v < kWays; ++v) add_row(k + v, m[v]);
-  }
-  for (int k = kHead; k < N; ++k) add_row(k, m[k - kHead]);
-  for (int v = 1; v < kWays; ++v) {
-    for (int u = 0; u < Packs; ++u) m[0][u] += m[v][u];
-  }
-  std::memcpy(out + p0, m[0], sizeof m[0]);
-}
+}  // namespace
 
-// Eight Packs at a time, and the last 8 to 15 together: with AVX2 the count is even (a line is two
-// Packs), and 14 with the broadcast still fit its 16 vector registers; AVX-512 has 32.
-template <int N>
-static void row_sums(const Scalar* table, const Scalar* w, Scalar* out) {
-  constexpr int kPacks = kPairsPadded / kPack;
-  constexpr int kHead = kPacks < 16 ? 0 : (kPacks / 8 - 1) * 8;
-  for (int p0 = 0; p0 < kHead * kPack; p0 += 8 * kPack) row_sums_packs<N, 8>(table, w, p0, out);
-  row_sums_packs<N, kPacks - kHead>(table, w, kHead * kPack, out);
-}
-
-// Per pair p(i, j), i <= j: z_p = w q_i q_j, and the upper triangles of M3 and M4.
-struct PairTerms {
-  alignas(64) Scalar z[kPairsPadded];
-  alignas(64) Scalar m3[kPairsPadded];
-  alignas(64) Scalar m4[kPairsPadded];
-};
-
-static void pair_terms(const Scalar* q, PairTerms& t) {
-  // z_(kl) = w q_k q_l, w = 2 off the diagonal; zero padding
-  for (int l = 0, p = 0; l < kR; ++l) {
-    for (int k = 0; k < l; ++k, ++p) t.z[p] = Scalar(2) * q[k] * q[l];
-    t.z[p++] = q[l] * q[l];
-  }
-  for (int p = kPairs; p < kPairsPadded; ++p) t.z[p] = 0;
-  // M3 = C3(·,·,q): the r rows of C3ᵀ times q_k, summed.
-  row_sums<kR>(kC3T, q, t.m3);
-  // M4 = C4(·,·,q,q): one pass over the packed rows, four rows of one length at a time; each row
-  // gives its lower-triangle dot product to m4[p] and, as an axpy shared by the four, its
-  // upper-triangle transpose to m4[0..p].
-  alignas(64) Scalar m4[kPairsPadded] = {};
-  const Scalar* row = kC4Packed;
-  // Constant bounds: with the remainder loop starting where the first one stopped, g++ 12 could
-  // not tell how far it runs and warned (-Waggressive-loop-optimizations).
-  constexpr int kGrouped = kPairs / 4 * 4;
-  for (int p = 0; p < kGrouped; p += 4) {
-    const int length = (p / kBlock + 1) * kBlock;
-    const Scalar* r0 = row;
-    const Scalar* r1 = r0 + length;
-    const Scalar* r2 = r1 + length;
-    const Scalar* r3 = r2 + length;
-    const Scalar z0 = t.z[p], z1 = t.z[p + 1], z2 = t.z[p + 2], z3 = t.z[p + 3];
-    Pack d0 = {}, d1 = {}, d2 = {}, d3 = {};
-    for (int s = 0; s < length; s += kPack) {
-      Pack zs, m, c0, c1, c2, c3;
-      std::memcpy(&zs, t.z + s, sizeof zs);
-      std::memcpy(&m, m4 + s, sizeof m);
-      std::memcpy(&c0, r0 + s, sizeof c0);
-      std::memcpy(&c1, r1 + s, sizeof c1);
-      std::memcpy(&c2, r2 + s, sizeof c2);
-      std::memcpy(&c3, r3 + s, sizeof c3);
-      d0 += c0 * zs;
-      d1 += c1 * zs;
-      d2 += c2 * zs;
-      d3 += c3 * zs;
-      m += c0 * z0;
-      m += c1 * z1;
-      m += c2 * z2;
-      m += c3 * z3;
-      std::memcpy(m4 + s, &m, sizeof m);
-    }
-    m4[p] += stvk::lane_sum<Scalar>(d0);
-    m4[p + 1] += stvk::lane_sum<Scalar>(d1);
-    m4[p + 2] += stvk::lane_sum<Scalar>(d2);
-    m4[p + 3] += stvk::lane_sum<Scalar>(d3);
-    row += 4 * length;
-  }
-  for (int p = kGrouped; p < kPairs; ++p) {
-    const int length = (p / kBlock + 1) * kBlock;
-    const Scalar zp = t.z[p];
-    Pack d = {};
-    for (int s = 0; s < length; s += kPack) {
-      Pack zs, m, c;
-      std::memcpy(&zs, t.z + s, sizeof zs);
-      std::memcpy(&m, m4 + s, sizeof m);
-      std::memcpy(&c, row + s, sizeof c);
-      d += c * zs;
-      m += c * zp;
-      std::memcpy(m4 + s, &m, sizeof m);
-    }
-    m4[p] += stvk::lane_sum<Scalar>(d);
-    row += length;
-  }
-  for (int p = 0; p < kPairsPadded; ++p) t.m4[p] = m4[p];
-}
-
-// G = K0 + 3 M3 + 4 M4 over the pairs, then f = G q with G symmetric.
-static void force_from(const Scalar* q, const PairTerms& t, Scalar* f) {
-  for (int i = 0; i < kR; ++i) f[i] = 0;
-  for (int j = 0, p = 0; j < kR; ++j) {
-    Scalar fj = 0;
-    for (int i = 0; i < j; ++i, ++p) {
-      const Scalar g = kK0Pairs[p] + Scalar(3) * t.m3[p] + Scalar(4) * t.m4[p];
-      f[i] += g * q[j];
-      fj += g * q[i];
-    }
-    const Scalar g = kK0Pairs[p] + Scalar(3) * t.m3[p] + Scalar(4) * t.m4[p];
-    f[j] += fj + g * q[j];
-    ++p;
-  }
-}
-
-static void stiffness_from(const PairTerms& t, Scalar* K) {
-  for (int j = 0, p = 0; j < kR; ++j) {
-    for (int i = 0; i <= j; ++i, ++p) {
-      K[i * kR + j] = K[j * kR + i] = kK0Pairs[p] + Scalar(6) * t.m3[p] + Scalar(12) * t.m4[p];
-    }
-  }
-}
-
-// W = Σ_p z_p (½ K0_p + M3_p + M4_p): the quadratic form over the pairs.
-// The sum runs over Packs (z is zero in the padding) and then across the lanes: a chain of P
-// dependent additions would take longer than the rest of the call at small r.
-static Scalar energy_from(const PairTerms& t) {
-  Pack w = {};
-  for (int p = 0; p < kPairsPadded; p += kPack) {
-    Pack z, k0, m3, m4;
-    std::memcpy(&z, t.z + p, sizeof z);
-    std::memcpy(&k0, kK0Pairs + p, sizeof k0);
-    std::memcpy(&m3, t.m3 + p, sizeof m3);
-    std::memcpy(&m4, t.m4 + p, sizeof m4);
-    w += z * (k0 * Scalar(0.5) + m3 + m4);
-  }
-  return stvk::lane_sum<Scalar>(w);
-}
-
-// f = (K0 + 3 M3 + 4 M4) q; also W(q) when energy is not null.
 void Model::internal_force(const Scalar* q, Scalar* f, Scalar* energy) {
-  PairTerms t;
-  pair_terms(q, t);
-  force_from(q, t, f);
-  if (energy) *energy = energy_from(t);
+  Kernel::internal_force(kTables, q, f, energy);
 }
 
-// K = K0 + 6 M3 + 12 M4, r × r row-major.
-void Model::stiffness(const Scalar* q, Scalar* K) {
-  PairTerms t;
-  pair_terms(q, t);
-  stiffness_from(t, K);
+void Model::stiffness(const Scalar* q, Scalar* K) { Kernel::stiffness(kTables, q, K); }
+
+void Model::internal_force_and_stiffness(const Scalar* q, Scalar* f, Scalar* K, Scalar* energy) {
+  Kernel::internal_force_and_stiffness(kTables, q, f, K, energy);
 }
 
-// Both at one evaluation of the pair terms: what a Newton iteration needs.
-void Model::internal_force_and_stiffness(const Scalar* q, Scalar* f, Scalar* K,
-                                         Scalar* energy) {
-  PairTerms t;
-  pair_terms(q, t);
-  force_from(q, t, f);
-  stiffness_from(t, K);
-  if (energy) *energy = energy_from(t);
-}
-
-// W = qᵀ (½ K0 + M3 + M4) q.
-Scalar Model::energy(const Scalar* q) {
-  PairTerms t;
-  pair_terms(q, t);
-  return energy_from(t);
-}
+Scalar Model::energy(const Scalar* q) { return Kernel::energy(kTables, q); }
 
 }  // namespace stvk::models::lbracket

@@ -3,6 +3,7 @@
 // mesh at every evaluation, seen through the runtime's Model interface. The baseline that shows
 // what the precomputed polynomial saves.
 #include <Eigen/Core>
+#include <stvk/model_contract.hpp>
 #include <stvk/settings.hpp>
 
 #include "fem/stvk_fem.hpp"
@@ -33,5 +34,8 @@ class ProjectedModel {
   const ReducedModel* m_;
   Eigen::MatrixXd U_free_;  // U restricted to the free DOFs
 };
+
+static_assert(stvk::ImplicitModel<ProjectedModel> && stvk::HasLoads<ProjectedModel> &&
+              stvk::HasStiffness<ProjectedModel>);
 
 }  // namespace stvkc

@@ -3,6 +3,7 @@
 // written plainly from the tables. Generated code is tested against it; it is also the "generic
 // tables" baseline (the way Vega-style code evaluates the polynomial at run time).
 #include <Eigen/Core>
+#include <stvk/model_contract.hpp>
 #include <stvk/settings.hpp>
 
 #include "reduced/reduced_model.hpp"
@@ -50,5 +51,8 @@ class ReferenceModel {
  private:
   const ReducedModel* m_;
 };
+
+static_assert(stvk::ImplicitModel<ReferenceModel> && stvk::HasLoads<ReferenceModel> &&
+              stvk::HasStiffness<ReferenceModel>);
 
 }  // namespace stvkc

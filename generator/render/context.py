@@ -13,8 +13,16 @@ import os
 import forms
 import literals
 
-TEMPLATE_HPP = "model.hpp.j2"
-TEMPLATE_CPP = "model.cpp.j2"
+TEMPLATE_SOLVER = "solver.hpp.j2"  # <name>.hpp: the model and its stepper, what an app includes
+TEMPLATE_HPP = "model.hpp.j2"  # <name>_model.hpp: the model alone, no Eigen
+TEMPLATE_CPP = "model.cpp.j2"  # <name>.cpp: tables (table form, embedded mesh)
+
+
+def template_of(fname, name):
+    """The template that renders one of forms.output_files."""
+    if fname.endswith(".cpp"):
+        return TEMPLATE_CPP
+    return TEMPLATE_HPP if fname == name + "_model.hpp" else TEMPLATE_SOLVER
 
 
 def scene_label(scene):
@@ -34,6 +42,7 @@ def build(model, form_requested, scalar, name):
         "scene": scene_label(model.scene),
         "template_hpp": "templates/" + TEMPLATE_HPP,
         "template_cpp": "templates/" + TEMPLATE_CPP,
+        "template_solver": "templates/" + TEMPLATE_SOLVER,
         "scalar": scalar,
         "r": model.r,
         "num_pairs": model.num_pairs,

@@ -17,21 +17,17 @@ m4_p), mirroring the upper triangle.
 """
 import literals
 
-# From bench/bench_runtime on the bench scene (beam_r<r>_<form>_f64/step, medians of 3, g++ 12 -O3
-# -march=native, three runs on a quiet machine after the table form's C4 went to the full table
-# at small r): r = 3 table 0.047 µs against unrolled 0.052-0.054, r = 4 0.082 against 0.074-0.075,
-# r = 5 0.115-0.117 against 0.140-0.147, r = 6 0.16 against 0.23, r = 7 0.21 against 0.34. Below
-# r = 5 the two are within 15 % and swap places; from r = 5 the table is ahead by 20 % and more.
+# The largest r the unrolled form wins at: set by bench/bench_runtime (beam_r<r>_<form>_f64/step,
+# both forms of r = 3..8); below it the two forms are within noise of each other
+# (docs/performance.md has the runs).
 AUTO_UNROLLED_MAX_R = 4
-# Straight-line code stops paying at about this many multiply-adds (g++ -O2 took 154 s and 2.5 GB
-# at 50,000); `auto` never gets near it, an explicit `unrolled` above it gets a warning.
+# Straight-line code stops paying at about this many multiply-adds (compile time and memory grow
+# faster than the term count; docs/performance.md); `auto` never gets near it, an explicit
+# `unrolled` above it gets a warning.
 UNROLLED_TERM_WARNING = 10_000
-# The full (pairs x pairs) C4 table holds twice the numbers of its triangle but needs no axpy
-# back into M4, only sums of rows kept in registers. Timed on the bench scene (the fused force and
-# stiffness call, double, g++ 12 -O3 -march=native, best of 7 x 20,000 calls, both layouts
-# rendered from the same model) it is faster while it fits in this core's 48 KB L1: r = 10 0.246
-# against 0.337 µs, r = 11 (38 KB) 0.346 against 0.425; at r = 12 (50 KB) 0.572 against 0.546,
-# r = 13 0.86 against 0.70, r = 15 1.33 against 1.07.
+# The full (pairs x pairs) C4 table holds twice the numbers of its triangle but needs no axpy back
+# into M4, only sums of rows kept in registers: faster while it fits in L1. The largest r where it
+# is, set by bench/bench_runtime's fused call on both layouts (docs/performance.md).
 DENSE_C4_MAX_R = 11
 CACHE_LINE = 64
 
@@ -56,8 +52,9 @@ def choose_form(requested, r):
 
 
 def output_files(name, form, embed_mesh):
-    """What the renderer writes: the header, and a .cpp for coefficient tables or the mesh."""
-    files = [name + ".hpp"]
+    """What the renderer writes: the app's header (model and stepper), the model's own header (no
+    Eigen), and a .cpp for coefficient tables or the mesh."""
+    files = [name + ".hpp", name + "_model.hpp"]
     if form == "table" or embed_mesh:
         files.append(name + ".cpp")
     return files
@@ -158,5 +155,6 @@ def table_kernel(model, scalar):
             row = row[:p] + [row[p] / 2]
             length = (p // block + 1) * block
             c4.append([lit(c) for c in row] + [zero] * (length - (p + 1)))
-    return {"block": block, "padded": padded, "k0": k0, "c3t": c3t, "c4": c4, "dense": dense,
+    return {"block": block, "padded": padded, "k0": k0, "c3t": c3t, "c4": c4,
+            "layout": "full" if dense else "packed_triangle",
             "c4_size": sum(len(row) for row in c4), "terms": P * r + P * P + P}

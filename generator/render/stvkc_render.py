@@ -28,8 +28,7 @@ def render(model, form="auto", scalar="double", name=None, templates_dir=None):
     ctx = context.build(model, form, scalar, name or model.name)
     files = {}
     for fname in forms.output_files(ctx["name"], ctx["form"], model.embed_mesh):
-        template = context.TEMPLATE_CPP if fname.endswith(".cpp") else context.TEMPLATE_HPP
-        files[fname] = env.get_template(template).render(ctx)
+        files[fname] = env.get_template(context.template_of(fname, ctx["name"])).render(ctx)
     return files, ctx
 
 
@@ -42,7 +41,7 @@ def write_outputs(files, out_dir, name):
             f.write(files[fname])
         os.replace(tmp, path)
     # A .cpp left from an earlier render in another form would be compiled stale: remove it.
-    for stale in (name + ".cpp", name + ".hpp"):
+    for stale in (name + ".cpp", name + ".hpp", name + "_model.hpp"):
         if stale not in files and os.path.exists(os.path.join(out_dir, stale)):
             os.remove(os.path.join(out_dir, stale))
 

@@ -10,6 +10,7 @@ namespace stvk {
 
 template <class Model>
 class CentralDifferenceStepper : public detail::StepperState<Model> {
+  static_assert(ExplicitModel<Model>, "see stvk/model_contract.hpp");
   using Base = detail::StepperState<Model>;
 
  public:

@@ -13,6 +13,8 @@ namespace stvk {
 
 template <class Model>
 class NewmarkStepper : public detail::StepperState<Model> {
+  static_assert(ImplicitModel<Model>,
+                "NewmarkStepper needs internal_force_and_stiffness (stvk/model_contract.hpp)");
   using Base = detail::StepperState<Model>;
 
  public:

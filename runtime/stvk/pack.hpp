@@ -1,10 +1,10 @@
 #pragma once
 // stvk::Pack<Scalar>: one vector register of Scalars (64 bytes where the translation unit is
 // compiled for AVX-512, else 32) with elementwise +, −, ×, a Scalar operand broadcast in those, and
-// [] for the lanes. The table-form kernels of generated models are written in it so
-// that the dot products and axpys over the coefficient rows keep their partial sums in registers:
+// [] for the lanes. stvk::TableKernel (stvk/table_kernel.hpp) is written in it so that the dot
+// products and axpys over the coefficient rows keep their partial sums in registers:
 // written as plain loops, g++ 12 and clang 14 spilled the accumulators or reloaded every row
-// (bench_runtime measured the plain loops 1.5× slower at r = 10 and r = 30).
+// (measured by bench/bench_runtime; docs/performance.md).
 //
 // With GCC or Clang it is the compiler's vector extension type; elsewhere, or with
 // STVK_PORTABLE_KERNELS defined, a plain struct with the same operations. Kernels use Packs only
@@ -88,7 +88,7 @@ namespace detail {
 // v's 2n lanes folded in halves, low + high, down to one: shuffles within the registers, where a
 // trip through memory costs a store-forwarding stall per Pack.
 template <class Scalar, class V, std::size_t... I>
-inline Scalar fold_lanes(const V& v, std::index_sequence<I...>) {
+static inline Scalar fold_lanes(const V& v, std::index_sequence<I...>) {
   if constexpr (sizeof...(I) == 1) {
     return v[0] + v[1];
   } else {
@@ -101,9 +101,10 @@ inline Scalar fold_lanes(const V& v, std::index_sequence<I...>) {
 }  // namespace detail
 
 // The lanes of a Pack summed as a tree in a fixed order: the high half added to the low half,
-// again and again (by reference: no vector ABI).
+// again and again (by reference: no vector ABI). Internal linkage, like the kernels that call it:
+// a copy compiled for one vector width must never stand in for another's at link time.
 template <class Scalar>
-inline Scalar lane_sum(const Pack<Scalar>& v) {
+static inline Scalar lane_sum(const Pack<Scalar>& v) {
 #if STVK_PACK_VECTOR_EXTENSION
   return detail::fold_lanes<Scalar>(v, std::make_index_sequence<kPackSize<Scalar> / 2>{});
 #else

@@ -4,11 +4,13 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "stvk/model_traits.hpp"
+#include "stvk/model_contract.hpp"
 #include "stvk/settings.hpp"
 #include "stvk/status.hpp"
 
 namespace stvk::detail {
+
+static_assert(kDynamicSize == Eigen::Dynamic);
 
 template <class Model>
 class StepperState {

@@ -205,19 +205,22 @@ def compile_and_compare(cxx, args, work, src, cpps, variants):
     """The driver (steppers, Eigen) once for the baseline; the generated .cpp files, where the
     table kernels are, once per entry of ARCHES, as stvk_add_model builds them on an AVX-512
     machine; each link run and compared."""
-    base = [cxx, "-std=c++20", "-O3", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-I",
-            args.runtime, "-isystem", args.eigen, "-I", os.path.join(work, "gen")]
+    # The generated .cpp files compile without Eigen on the include path: the kernel translation
+    # unit sees only its tables, the kernel headers and the model's own header.
+    kernel_base = [cxx, "-std=c++20", "-O3", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-I",
+                   args.runtime, "-I", os.path.join(work, "gen")]
+    base = kernel_base + ["-isystem", args.eigen]
     tag = os.path.basename(cxx)
 
-    def compile_(source, flags, what):
+    def compile_(source, flags, what, eigen=False):
         obj = os.path.join(work, f"{what}_{tag}.o")
-        cmd = base + flags + ["-c", source, "-o", obj]
+        cmd = (base if eigen else kernel_base) + flags + ["-c", source, "-o", obj]
         proc = subprocess.run(cmd, capture_output=True, text=True)
         if proc.returncode != 0:
             return None, f"{cxx}: compile failed:\n{' '.join(cmd)}\n{proc.stderr[-6000:]}"
         return obj, None
 
-    driver_obj, err = compile_(src, [], "driver")
+    driver_obj, err = compile_(src, [], "driver", eigen=True)
     if err:
         return [err]
     bad = []

@@ -187,7 +187,7 @@ class Rendering(Fixture):
                     files[fname] = f.read()
             outs.append(files)
         self.assertEqual(outs[0], outs[1])
-        self.assertEqual(sorted(outs[0]), ["synthetic.cpp", "synthetic.hpp"])
+        self.assertEqual(sorted(outs[0]), ["synthetic.cpp", "synthetic.hpp", "synthetic_model.hpp"])
 
     def test_auto_form_threshold(self):
         small = model_file.load(self.make("--r", str(forms.AUTO_UNROLLED_MAX_R), name="small"))
@@ -203,10 +203,12 @@ class Rendering(Fixture):
         small_cpp = stvkc_render.render(small, "table", "double")[0]["small.cpp"]
         big_cpp = stvkc_render.render(big, "table", "double")[0]["big.cpp"]
         P, padded = r * (r + 1) // 2, -(-(r * (r + 1) // 2) // 8) * 8
-        self.assertIn(f"constexpr int kC4Size = {P * padded};", small_cpp)
-        self.assertIn("kC4Full[kC4Size]", small_cpp)
+        self.assertIn(f"Kernel::kC4Size == {P * padded},", small_cpp)
+        self.assertIn("stvk::C4Layout::full,", small_cpp)
+        self.assertIn("kC4Full[Kernel::kC4Size]", small_cpp)
         self.assertNotIn("kC4Packed", small_cpp)
-        self.assertIn("kC4Packed[kC4Size]", big_cpp)
+        self.assertIn("stvk::C4Layout::packed_triangle,", big_cpp)
+        self.assertIn("kC4Packed[Kernel::kC4Size]", big_cpp)
         self.assertNotIn("kC4Full", big_cpp)
 
     def test_unrolled_prunes_exact_zeros(self):
@@ -279,7 +281,7 @@ class Rendering(Fixture):
             self.assertEqual(stvkc_render.main(["--plan", p, "--size", size, "--name", "cut"]), 0)
         lines = dict(line.split("=", 1) for line in out.getvalue().splitlines())
         self.assertEqual((lines["name"], lines["form"], lines["outputs"]),
-                         ("cut", "unrolled", "cut.hpp"))
+                         ("cut", "unrolled", "cut.hpp;cut_model.hpp"))
 
     def test_plan(self):
         out = io.StringIO()
@@ -290,7 +292,7 @@ class Rendering(Fixture):
         lines = dict(line.split("=", 1) for line in out.getvalue().splitlines())
         self.assertEqual(lines["name"], "cantilever")
         self.assertEqual(lines["form"], "table")  # basis.size = 20 > 8
-        self.assertEqual(lines["outputs"], "cantilever.hpp;cantilever.cpp")
+        self.assertEqual(lines["outputs"], "cantilever.hpp;cantilever_model.hpp;cantilever.cpp")
         self.assertTrue(lines["depends"].endswith("beam.msh"))
 
 

@@ -1,0 +1,138 @@
+// stvk::TableKernel (runtime/stvk/table_kernel.hpp) on its own: tables laid out here from a model
+// file as stvk/table_layout.hpp specifies, the kernel's force, stiffness and energy against the
+// reference evaluator, in both C4 layouts and both scalars. The generated models test the same
+// kernel through the renderer's tables (test_generated_models.cpp); this test needs no renderer,
+// so the kernel is checked by the sanitizer build like any other runtime code.
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "model/model_file.hpp"
+#include "reduced/pairs.hpp"
+#include "reduced/reference_evaluator.hpp"
+#include "stvk/table_kernel.hpp"
+
+namespace {
+
+using stvkc::ReducedModel;
+
+const ReducedModel& cantilever() {
+  static const ReducedModel m = stvkc::read_model(std::string(STVKC_SOURCE_DIR) +
+                                                  "/generated/cantilever/model/cantilever.json");
+  return m;
+}
+
+// The tables of one model in the layout of TableLayout<Scalar, R>, rounded to Scalar.
+template <class Scalar, int R, stvk::C4Layout Layout>
+struct LaidOut {
+  using Sizes = stvk::TableLayout<Scalar, R>;
+  std::vector<Scalar, Eigen::aligned_allocator<Scalar>> k0, c3t, c4;
+
+  explicit LaidOut(const ReducedModel& m) {
+    const int P = Sizes::kPairs, padded = Sizes::kPairsPadded;
+    k0.assign(padded, Scalar(0));
+    for (int j = 0; j < R; ++j)
+      for (int i = 0; i <= j; ++i) k0[stvkc::pair_index(i, j)] = Scalar(m.K0(i, j));
+    c3t.assign(static_cast<size_t>(R) * padded, Scalar(0));
+    for (int k = 0; k < R; ++k)
+      for (int p = 0; p < P; ++p) c3t[k * padded + p] = Scalar(m.C3(p, k));
+    if constexpr (Layout == stvk::C4Layout::full) {
+      for (int s = 0; s < P; ++s) {
+        for (int p = 0; p < P; ++p) c4.push_back(Scalar(m.C4[stvkc::packed_index(s, p)]));
+        c4.resize(c4.size() + padded - P, Scalar(0));
+      }
+    } else {
+      for (int p = 0; p < P; ++p) {
+        for (int s = 0; s <= p; ++s) {
+          const double c = m.C4[stvkc::packed_index(p, s)];
+          c4.push_back(Scalar(s == p ? c / 2 : c));
+        }
+        c4.resize(c4.size() + (p / Sizes::kBlock + 1) * Sizes::kBlock - (p + 1), Scalar(0));
+      }
+    }
+  }
+  stvk::Tables<Scalar> tables() const { return {k0.data(), c3t.data(), c4.data()}; }
+};
+
+struct TestUnit;
+
+template <class Scalar, int R, stvk::C4Layout Layout>
+void expect_kernel_matches_reference(double tol) {
+  using Kernel = stvk::TableKernel<Scalar, R, Layout, TestUnit>;
+  const ReducedModel m = stvkc::truncate(cantilever(), R);
+  const LaidOut<Scalar, R, Layout> laid(m);
+  ASSERT_EQ(static_cast<long>(laid.c4.size()), Kernel::kC4Size);
+  const stvk::Tables<Scalar> t = laid.tables();
+  // Points of the size of the static response to the scene's loads, and ten times it.
+  const Eigen::VectorXd q_lin = m.K0.ldlt().solve(stvkc::reference_external_force(m, 0.0));
+  std::mt19937 rng(11);
+  std::normal_distribution<double> normal;
+  for (double scale : {1.0, 10.0}) {
+    Eigen::VectorXd noise(R);
+    for (int i = 0; i < R; ++i) noise[i] = normal(rng);
+    const Eigen::VectorXd q = scale * (q_lin + q_lin.norm() / noise.norm() * noise);
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, 1> qs = q.cast<Scalar>();
+    const Eigen::VectorXd qd = qs.template cast<double>();
+    Eigen::VectorXd f_ref(R);
+    Eigen::MatrixXd K_ref(R, R);
+    double W_ref = 0;
+    stvkc::reference_evaluate(m, qd.data(), f_ref.data(), K_ref.data(), &W_ref);
+
+    // Dynamic sizes: g++ 12 warns (-Warray-bounds) on Eigen's vector loads of small fixed ones.
+    Eigen::Matrix<Scalar, Eigen::Dynamic, 1> f(R), f2(R);
+    Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> K(R, R), K2(R, R);
+    Scalar W = 0, W2 = 0;
+    Kernel::internal_force_and_stiffness(t, qs.data(), f.data(), K.data(), &W);
+    Kernel::internal_force(t, qs.data(), f2.data(), &W2);
+    Kernel::stiffness(t, qs.data(), K2.data());
+    const Scalar W3 = Kernel::energy(t, qs.data());
+    EXPECT_LE((f.template cast<double>() - f_ref).norm(), tol * f_ref.norm()) << "r = " << R;
+    EXPECT_LE((K.template cast<double>() - K_ref).norm(), tol * K_ref.norm()) << "r = " << R;
+    EXPECT_NEAR(double(W), W_ref, tol * std::abs(W_ref)) << "r = " << R;
+    // One evaluation of the pair terms serves all four entry points, bit for bit.
+    EXPECT_EQ(f, f2);
+    EXPECT_EQ(K, K2);
+    EXPECT_EQ(W, W2);
+    EXPECT_EQ(W, W3);
+  }
+}
+
+// The bounds of the generated models' test (test_generated_models.cpp). Double: the tables hold
+// the model's numbers exactly, only the summation order differs from the reference. Float: the
+// tables and q are rounded to float and the sums run in float.
+constexpr double kDoubleTol = 1e-12;
+constexpr double kFloatTol = 1e-5;
+
+TEST(TableKernel, FullLayoutMatchesReference) {
+  expect_kernel_matches_reference<double, 1, stvk::C4Layout::full>(kDoubleTol);
+  expect_kernel_matches_reference<double, 5, stvk::C4Layout::full>(kDoubleTol);
+  expect_kernel_matches_reference<double, 11, stvk::C4Layout::full>(kDoubleTol);
+  expect_kernel_matches_reference<float, 5, stvk::C4Layout::full>(kFloatTol);
+  expect_kernel_matches_reference<float, 11, stvk::C4Layout::full>(kFloatTol);
+}
+
+TEST(TableKernel, PackedTriangleMatchesReference) {
+  // 6, 78 and 210 pairs: each leaves two rows after the groups of four.
+  expect_kernel_matches_reference<double, 3, stvk::C4Layout::packed_triangle>(kDoubleTol);
+  expect_kernel_matches_reference<double, 12, stvk::C4Layout::packed_triangle>(kDoubleTol);
+  expect_kernel_matches_reference<double, 20, stvk::C4Layout::packed_triangle>(kDoubleTol);
+  expect_kernel_matches_reference<float, 12, stvk::C4Layout::packed_triangle>(kFloatTol);
+  expect_kernel_matches_reference<float, 20, stvk::C4Layout::packed_triangle>(kFloatTol);
+}
+
+TEST(TableKernel, LayoutSizes) {
+  // r = 20 in double: 210 pairs padded to 216; the packed rows are 8, 16, ..., 216 long.
+  using L = stvk::TableLayout<double, 20>;
+  static_assert(L::kPairs == 210 && L::kPairsPadded == 216);
+  long expected = 0;
+  for (int p = 0; p < 210; ++p) expected += (p / 8 + 1) * 8;
+  EXPECT_EQ(L::c4_size(stvk::C4Layout::packed_triangle), expected);
+  EXPECT_EQ(L::c4_size(stvk::C4Layout::full), 210L * 216);
+  static_assert(stvk::TableLayout<float, 20>::kPairsPadded == 224);
+}
+
+}  // namespace
