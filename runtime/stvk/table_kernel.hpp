@@ -118,8 +118,9 @@ struct TableKernel {
   // M4 = C4(·,·,q,q) from the packed triangle in one pass, four rows of one length at a time: each
   // row gives its lower-triangle dot product to m4[p] and, as an axpy shared by the four, its
   // upper-triangle transpose to m4[0..p] (hence the halved diagonal).
-  static void triangle_pass(const Scalar* c4, const Scalar* z, Scalar* out) {
-    alignas(64) Scalar m4[kPairsPadded] = {};
+  // m4 is zeroed here and accumulated in place (kPairsPadded numbers, 64-byte aligned).
+  static void triangle_pass(const Scalar* c4, const Scalar* z, Scalar* m4) {
+    for (int s = 0; s < kPairsPadded; ++s) m4[s] = 0;
     const Scalar* row = c4;
     // Constant bounds: with the remainder loop starting where the first one stopped, g++ 12 could
     // not tell how far it runs and warned (-Waggressive-loop-optimizations).
@@ -172,7 +173,6 @@ struct TableKernel {
       m4[p] += lane_sum<Scalar>(d);
       row += length;
     }
-    for (int p = 0; p < kPairsPadded; ++p) out[p] = m4[p];
   }
 
   static void pair_terms(const Tables<Scalar>& t, const Scalar* q, PairTerms& p) {
