@@ -9,6 +9,8 @@
 #include <map>
 #include <sstream>
 
+#include "report/report_table.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -36,6 +38,30 @@ std::vector<std::map<std::string, std::string>> read_csv(const fs::path& file) {
 
 double num(const std::map<std::string, std::string>& row, const std::string& key) {
   return std::stod(row.at(key));
+}
+
+// The sentence under the table: "from r = k" holds for every larger size too, and a basis that
+// never gets there says up to which r it was tried.
+TEST(Report, ThresholdSentencesReadRight) {
+  stvkc::ReportResult res;
+  auto add = [&](const std::string& basis, int r, double err) {
+    stvkc::ReportRow row;
+    row.method = "generated (table)";
+    row.basis = basis;
+    row.r = r;
+    row.trajectory_error = err;
+    res.rows.push_back(row);
+    row.method = "reference evaluator";  // not a generated row: ignored
+    row.trajectory_error = 0.0;
+    res.rows.push_back(row);
+  };
+  for (int r : {5, 10, 30}) add("lma", r, 0.98);
+  add("md", 5, 0.03), add("md", 10, 0.002), add("md", 30, 0.0017);
+  add("pca", 5, 0.004), add("pca", 10, 0.2), add("pca", 30, 0.02);
+  EXPECT_EQ(stvkc::report_thresholds(res),
+            "- linear modes: 5% trajectory error not reached at any r up to 30\n"
+            "- modes + derivatives: within 5% trajectory error from r = 5, within 1% from r = 10\n"
+            "- pca: within 5% trajectory error from r = 30; 1% not reached at any r up to 30\n");
 }
 
 TEST(Report, SmallSceneTableIsCompleteFiniteAndConsistent) {

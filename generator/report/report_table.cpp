@@ -2,8 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
+#include <utility>
+#include <vector>
 
 namespace stvkc {
 
@@ -55,23 +58,43 @@ std::string report_csv(const ReportResult& res) {
 }
 
 std::string report_thresholds(const ReportResult& res) {
-  std::map<std::string, std::pair<int, int>> first;  // basis → r at 5%, r at 1%
+  // Per basis, the (r, trajectory error) of its generated rows.
+  std::map<std::string, std::vector<std::pair<int, double>>> errors;
   std::vector<std::string> order;
   for (const ReportRow& row : res.rows) {
     if (row.method.rfind("generated", 0) != 0) continue;
-    if (!first.count(row.basis)) {
-      first[row.basis] = {-1, -1};
-      order.push_back(row.basis);
-    }
-    auto& [r5, r1] = first[row.basis];
-    if (r5 < 0 && row.trajectory_error <= 0.05) r5 = row.r;
-    if (r1 < 0 && row.trajectory_error <= 0.01) r1 = row.r;
+    if (!errors.count(row.basis)) order.push_back(row.basis);
+    errors[row.basis].push_back({row.r, row.trajectory_error});
   }
   std::string s;
   for (const auto& b : order) {
-    auto show = [](int r) { return r < 0 ? std::string("not reached") : fmt::format("r = {}", r); };
-    s += fmt::format("- {}: 5% trajectory error at {}, 1% at {}\n", basis_label(b),
-                     show(first[b].first), show(first[b].second));
+    auto rows = errors[b];
+    std::sort(rows.begin(), rows.end());
+    const int r_max = rows.back().first;
+    // "Within x from r = k" must hold for every larger r the report ran too, so a size that is
+    // within the bound is only the answer if no larger size falls outside it again (a NaN error,
+    // a diverged run, is outside every bound).
+    auto from = [&](double bound) {
+      int r_from = -1;
+      for (const auto& [r, err] : rows) {
+        if (!(err <= bound))
+          r_from = -1;
+        else if (r_from < 0)
+          r_from = r;
+      }
+      return r_from;
+    };
+    const int r5 = from(0.05), r1 = from(0.01);
+    const std::string label = basis_label(b);
+    if (r5 < 0)
+      s += fmt::format("- {}: 5% trajectory error not reached at any r up to {}\n", label, r_max);
+    else if (r1 < 0)
+      s += fmt::format(
+          "- {}: within 5% trajectory error from r = {}; 1% not reached at any r up to {}\n", label,
+          r5, r_max);
+    else
+      s += fmt::format("- {}: within 5% trajectory error from r = {}, within 1% from r = {}\n",
+                       label, r5, r1);
   }
   return s;
 }

@@ -9,7 +9,8 @@ namespace stvkc {
 
 std::string report_markdown(const ReportResult& result);
 std::string report_csv(const ReportResult& result);
-// "Smallest r reaching 5% and 1% trajectory error" per basis, from the generated rows.
+// Per basis, from the generated rows: the smallest r from which every size the report ran stays
+// within 5% (and 1%) trajectory error, or that no size up to the largest did.
 std::string report_thresholds(const ReportResult& result);
 
 }  // namespace stvkc
