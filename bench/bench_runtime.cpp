@@ -33,8 +33,9 @@
 //   K = K0 + 6 M3 + 12 M4      4P
 //   W (energy, in a step)      5P
 //   force = z + M3 + M4 + f; stiffness = z + M3 + M4 + K; fused = z + M3 + M4 + f + K;
-//   step = fused + W + r³/3 (Cholesky) + 3 r² (forming A, two triangular solves) + 30 r (Newmark
-//          vector updates), to within a few r: at r ≥ 10 the pair terms are > 90 % of it.
+//   step = fused + W + r³/3 (the LDLᵀ or Cholesky factorization) + 3 r² (forming A, two
+//          triangular solves) + 30 r (Newmark vector updates), to within a few r: at r ≥ 10 the
+//          pair terms are > 90 % of it.
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 

@@ -101,8 +101,8 @@ __attribute__((noinline)) Scalar fma_chains(long iterations, Scalar a, Scalar b)
 
 // --- read bandwidth -----------------------------------------------------------------------------
 // A sum of the buffer into 8 independent Pack accumulators (8 Packs an iteration): two loads and
-// two vector adds a cycle is the load limit here. (Measured with AVX2 alternatives: half the
-// accumulators as vfmadd x · 1 + acc, 15 % slower in L1; 16 accumulators, the same.)
+// two vector adds a cycle is the load limit here. (The alternatives tried, FMAs instead of adds
+// and more accumulators, were no faster: docs/performance.md.)
 __attribute__((noinline)) double sum_buffer(const double* x, std::size_t n, long passes) {
   using Pack = stvk::Pack<double>;
   constexpr int kLanes = stvk::kPackSize<double>;

@@ -1,13 +1,12 @@
 # Generated models of the bench scene (examples/bench/scene.toml: 10,000 triangles, 10 linear modes
 # and their modal derivatives, r up to 65) for bench_runtime, named beam_r<r>_<form>_<f64|f32>:
 #   table:    r = 3, 4, 5, 6, 7, 8, 10, 11, 12, 15, 20, 30, 40, 60
-#   unrolled: r = 3, 4, 5, 6, 7, 8, 10, 15, 20 — where it compiles in under 2 minutes (g++ 12 -O3,
-#             AVX2, the model alone: r = 20, 48,510 terms, 38 s and 0.7 GB; r = 30, 230,640 terms,
-#             did not finish in 15 minutes)
+#   unrolled: r = 3, 4, 5, 6, 7, 8, 10, 15, 20 — where it compiles in under 2 minutes (r = 30 did
+#             not finish; the compile times are in docs/performance.md)
 # in double and float. r = 3 … 8 in both forms resolve where the table form overtakes the unrolled
 # one (the `auto` threshold of generator/render/forms.py), r = 11 and 12 where the table form's C4
 # goes from the full table to its packed triangle (forms.DENSE_C4_MAX_R).
-# Each model is precomputed from the scene at build time (1 s at r = 10, 9 s at r = 60). Every
+# Each model is precomputed from the scene at build time (seconds per model). Every
 # model gets a registration file (register_model.cpp.in) compiled into bench_runtime, so an
 # unrolled model's header is compiled in a translation unit of its own.
 set(STVKC_BENCH_TABLE_SIZES 3 4 5 6 7 8 10 11 12 15 20 30 40 60)

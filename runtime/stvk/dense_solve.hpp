@@ -15,9 +15,8 @@ class DenseSpdSolve {
   using Matrix = Eigen::Matrix<Scalar, R, R>;
   using Vector = Eigen::Matrix<Scalar, R, 1>;
 
-  // Up to this size the written-out LDLᵀ is used: bench/bench_solve (double, g++ 12 -O3) measured
-  // it 4.0× faster than Eigen's fixed-size LLT and solve at r = 5 (30 against 118 ns), 2.1× at 10
-  // (176 against 378), 1.7× at 15 and 1.5× at 20 (628 against 956); at r = 24 the two tie.
+  // Up to this size the written-out LDLᵀ is used, where it is faster than Eigen's fixed-size LLT
+  // and solve; the size is set by bench/bench_solve (its numbers are in docs/performance.md).
   static constexpr bool kSmall = R != Eigen::Dynamic && R <= detail::kSmallLdltMaxSize;
 
   explicit DenseSpdSolve(int n = R) : llt_(n), ldlt_(n), x_(n) {}

@@ -1,7 +1,8 @@
 #pragma once
 // Implicit Newmark for a reduced model: M q̈ + (αM + βK(q)) q̇ + f(q) = f_ext(t) + f_user, with a
 // fixed number of Newton iterations per step (one linearization per step, as in Barbič-James, by
-// default) and an r × r Cholesky solve. Nothing allocates in a step for a fixed-size model.
+// default) and an r × r SPD solve (LDLᵀ without pivoting for small r, Cholesky above, pivoted
+// LDLᵀ as the fallback: DenseSpdSolve). Nothing allocates in a step for a fixed-size model.
 #include <Eigen/Core>
 
 #include "stvk/central_difference.hpp"

@@ -6,8 +6,8 @@
 // definite matrices, and a pivot that is not positive (or not a number) means A is not one:
 // factor() then returns false and the caller falls back.
 // The column loop is unrolled in full, so that each column's few dependent operations overlap with
-// the next column's independent ones: g++ 12 left it rolled (bench_solve: 206 ns before and 176
-// after at r = 10, 730 and 628 at r = 20; clang 14 unrolls it either way).
+// the next column's independent ones: g++ 12 leaves it rolled without the pragma (clang 14 unrolls
+// it either way); bench/bench_solve measures the difference.
 #if defined(__GNUC__)  // also Clang
 #define STVK_SMALL_LDLT_UNROLL _Pragma("GCC unroll 32")
 #else
@@ -16,6 +16,8 @@
 
 namespace stvk::detail {
 
+// The largest r DenseSpdSolve factors here rather than with Eigen's LLT: set by bench/bench_solve,
+// below the size where the two tie.
 inline constexpr int kSmallLdltMaxSize = 20;
 
 template <typename Scalar, int R>

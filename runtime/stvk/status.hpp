@@ -3,8 +3,9 @@
 namespace stvk {
 
 enum class Status {
-  ok,        // the step completed with the Cholesky solve
-  fallback,  // the system matrix was not positive definite; the step used the LDLᵀ fallback
+  ok,        // the step completed with the SPD solve (LDLᵀ without pivoting for small r,
+             // Cholesky above)
+  fallback,  // the system matrix was not positive definite; the step used the pivoted LDLᵀ fallback
   diverged,  // non-finite state or energy blow-up: the state was reset to the last good one
 };
 
