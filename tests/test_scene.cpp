@@ -260,8 +260,8 @@ TEST(SceneRead, FolderIsNotAScene) {
 }
 
 TEST(SceneRead, DocumentsEveryKey) {
-  std::ifstream in(std::filesystem::path(STVKC_SOURCE_DIR) / "README.md");
-  ASSERT_TRUE(in) << "README.md is missing";
+  std::ifstream in(std::filesystem::path(STVKC_SOURCE_DIR) / "docs/scene_format.md");
+  ASSERT_TRUE(in) << "docs/scene_format.md is missing";
   std::stringstream doc;
   doc << in.rdbuf();
   for (const char* key : {"name",

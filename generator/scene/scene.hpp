@@ -1,5 +1,5 @@
 #pragma once
-// A scene as read from scene.toml: what to build. Every key is documented in the README.
+// A scene as read from scene.toml: what to build. Every key is documented in docs/scene_format.md.
 #include <Eigen/Core>
 #include <filesystem>
 #include <limits>

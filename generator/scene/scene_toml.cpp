@@ -695,7 +695,7 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file_for_m
   try {
     root = toml::parse(safe_text, std::string_view{file});
   } catch (const toml::parse_error& e) {
-    fail("{}:{}: malformed TOML: {} (column {}); see the README, Scene files", file,
+    fail("{}:{}: malformed TOML: {} (column {}); see docs/scene_format.md", file,
          e.source().begin.line, e.description(), e.source().begin.column);
   }
   return Reader(file).read(root, file_for_messages);

@@ -1,6 +1,6 @@
 #pragma once
 // The scene file reader: scene.toml -> Scene. The format, every key with its type, default, unit
-// and allowed values, is in the README (Scene files).
+// and allowed values, is in docs/scene_format.md.
 #include <filesystem>
 #include <string_view>
 

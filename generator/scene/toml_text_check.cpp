@@ -134,7 +134,7 @@ class Scanner {
   [[noreturn]] void refuse(const char* where) const {
     size_t length = 1;
     const char32_t c = code_point_at(s_, i_, length);
-    fail("{}:{}:{}: the character U+{:04X} '{}' is {}; see the README, Scene files", file_, line_,
+    fail("{}:{}:{}: the character U+{:04X} '{}' is {}; see docs/scene_format.md", file_, line_,
          i_ - line_start_ + 1, static_cast<std::uint32_t>(c), s_.substr(i_, length), where);
   }
 
