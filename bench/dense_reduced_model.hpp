@@ -2,8 +2,8 @@
 // DenseModel: the reduced polynomial of a ReducedModel through the runtime's Model interface, like
 // ReferenceModel, but with the packed C4 table unpacked once into a dense P × P matrix so that
 // M4 = C4 z is a single matrix-vector product. The same numbers as reference_evaluate (tests/
-// test_stability.cpp checks it to 1e-12) at about a twentieth of its cost at r = 30, which the
-// 10,000-step energy runs of bench/stability_matrix.cpp and tests/test_stability.cpp need.
+// test_stability.cpp checks it to 1e-12) at a fraction of its cost, which the 10,000-step energy
+// runs of bench/stability_matrix.cpp and tests/test_stability.cpp need (docs/performance.md).
 #include <Eigen/Core>
 #include <memory>
 
