@@ -4,8 +4,8 @@
 #include <benchmark/benchmark.h>
 
 #include "basis/build_basis.hpp"
+#include "common/pairs.hpp"
 #include "reduced/coefficients.hpp"
-#include "reduced/pairs.hpp"
 #include "scene/scene_toml.hpp"
 
 namespace {

@@ -53,9 +53,9 @@
 #include <string>
 #include <vector>
 
+#include "common/pairs.hpp"
 #include "fem/problem.hpp"
 #include "model/model_file.hpp"
-#include "reduced/pairs.hpp"
 #include "reduced/precompute.hpp"
 #include "reduced/projected_model.hpp"
 #include "reduced/reference_evaluator.hpp"

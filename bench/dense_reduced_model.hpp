@@ -7,7 +7,7 @@
 #include <Eigen/Core>
 #include <memory>
 
-#include "reduced/pairs.hpp"
+#include "common/pairs.hpp"
 #include "reduced/reduced_model.hpp"
 #include "reduced/reference_evaluator.hpp"
 

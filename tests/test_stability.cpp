@@ -19,9 +19,9 @@
 #include <vector>
 
 #include "../bench/dense_reduced_model.hpp"
+#include "common/pairs.hpp"
 #include "fem/problem.hpp"
 #include "fem_test_util.hpp"
-#include "reduced/pairs.hpp"
 #include "reduced/precompute.hpp"
 #include "reduced/reference_evaluator.hpp"
 #include "sim/reduced_simulation.hpp"

@@ -6,8 +6,8 @@
 #include "basis/mass_pca.hpp"
 #include "basis/modal_derivatives.hpp"
 #include "common/error.hpp"
+#include "common/pairs.hpp"
 #include "common/progress.hpp"
-#include "reduced/pairs.hpp"
 #include "sim/modes.hpp"
 
 namespace stvkc {

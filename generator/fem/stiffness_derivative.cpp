@@ -1,7 +1,7 @@
 #include "fem/stiffness_derivative.hpp"
 
+#include "common/pairs.hpp"
 #include "fem/mode_gradients.hpp"
-#include "reduced/pairs.hpp"
 
 namespace stvkc {
 

@@ -14,9 +14,9 @@
 #include <utility>
 
 #include "common/error.hpp"
+#include "common/pairs.hpp"
 #include "common/sha256.hpp"
 #include "fem/loads.hpp"
-#include "reduced/pairs.hpp"
 
 namespace stvkc {
 

@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "common/error.hpp"
+#include "common/pairs.hpp"
 #include "common/progress.hpp"
 #include "fem/mode_gradients.hpp"
-#include "reduced/pairs.hpp"
 
 namespace stvkc {
 

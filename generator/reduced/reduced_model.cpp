@@ -1,7 +1,7 @@
 #include "reduced/reduced_model.hpp"
 
 #include "common/error.hpp"
-#include "reduced/pairs.hpp"
+#include "common/pairs.hpp"
 
 namespace stvkc {
 

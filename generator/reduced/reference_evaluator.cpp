@@ -1,6 +1,6 @@
 #include "reduced/reference_evaluator.hpp"
 
-#include "reduced/pairs.hpp"
+#include "common/pairs.hpp"
 
 namespace stvkc {
 
