@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "basis/modes.hpp"
 #include "common/error.hpp"
 #include "fem/problem.hpp"
-#include "sim/modes.hpp"
 #include "sim/static_solve.hpp"
 
 namespace {

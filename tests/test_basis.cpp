@@ -6,11 +6,11 @@
 
 #include "basis/basis_file.hpp"
 #include "basis/modal_derivatives.hpp"
+#include "basis/modes.hpp"
 #include "common/error.hpp"
 #include "common/pairs.hpp"
 #include "fem/stiffness_derivative.hpp"
 #include "reduced_test_util.hpp"
-#include "sim/modes.hpp"
 #include "sim/static_solve.hpp"
 
 namespace stvkc {

@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "basis/modes.hpp"
 #include "fem/problem.hpp"
-#include "sim/modes.hpp"
 #include "sim/static_solve.hpp"
 
 namespace stvkc {

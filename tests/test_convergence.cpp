@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "basis/modes.hpp"
 #include "fem/problem.hpp"
 #include "fem_test_util.hpp"
-#include "sim/modes.hpp"
 #include "sim/static_solve.hpp"
 
 namespace stvkc {

@@ -5,10 +5,10 @@
 #include "basis/basis_file.hpp"
 #include "basis/mass_pca.hpp"
 #include "basis/modal_derivatives.hpp"
+#include "basis/modes.hpp"
 #include "common/error.hpp"
 #include "common/pairs.hpp"
 #include "common/progress.hpp"
-#include "sim/modes.hpp"
 
 namespace stvkc {
 

@@ -1,8 +1,8 @@
 #include <fmt/format.h>
 
+#include "basis/modes.hpp"
 #include "cli/commands.hpp"
 #include "common/error.hpp"
-#include "sim/modes.hpp"
 
 namespace stvkc {
 

@@ -1,4 +1,4 @@
-#include "sim/modes.hpp"
+#include "basis/modes.hpp"
 
 #include <Spectra/MatOp/SparseSymMatProd.h>
 #include <Spectra/SymGEigsShiftSolver.h>
