@@ -3,8 +3,8 @@
 // derivatives, reduced by mass-PCA; or a user basis from a file.
 #include <Eigen/Core>
 
+#include "basis/basis_info.hpp"
 #include "fem/problem.hpp"
-#include "reduced/reduced_model.hpp"
 
 namespace stvkc {
 

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "basis/basis_info.hpp"
 #include "scene/scene.hpp"
 
 namespace stvkc {
@@ -14,14 +15,6 @@ struct ReducedLoad {
   double start = 0.0;
   double end = 0.0;       // +inf: never ends
   Eigen::VectorXd force;  // Uᵀ f, r
-};
-
-struct BasisInfo {
-  std::string kind;  // "modes", "modal_derivatives" or "file"
-  int linear_modes = 0;
-  bool modal_derivatives = false;
-  int size = 0;
-  Eigen::VectorXd frequencies_hz;  // of the linear modes, when computed
 };
 
 struct Provenance {
