@@ -6,7 +6,7 @@
 #include "basis/build_basis.hpp"
 #include "common/pairs.hpp"
 #include "reduced/coefficients.hpp"
-#include "scene/scene_toml.hpp"
+#include "sim/load_problem.hpp"
 
 namespace {
 

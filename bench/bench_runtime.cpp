@@ -60,6 +60,7 @@
 #include "reduced/projected_model.hpp"
 #include "reduced/reference_evaluator.hpp"
 #include "runtime_bench.hpp"
+#include "sim/load_problem.hpp"
 #include "stvk/newmark.hpp"
 
 #ifdef STVKC_HAVE_BENCH_MODELS

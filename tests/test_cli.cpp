@@ -17,6 +17,7 @@
 
 #include "basis/modes.hpp"
 #include "fem/problem.hpp"
+#include "sim/load_problem.hpp"
 #include "sim/static_solve.hpp"
 
 namespace stvkc {

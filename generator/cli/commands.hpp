@@ -5,6 +5,7 @@
 #include "cli/args.hpp"
 #include "fem/problem.hpp"
 #include "reduced/reduced_model.hpp"
+#include "sim/load_problem.hpp"
 
 namespace stvkc {
 

@@ -5,7 +5,6 @@
 #include "common/error.hpp"
 #include "mesh/mesh_check.hpp"
 #include "mesh/mesh_io.hpp"
-#include "scene/scene_toml.hpp"
 #include "scene/selection.hpp"
 
 namespace stvkc {
@@ -50,10 +49,6 @@ Problem make_problem(Scene scene) {
   p.loads = assemble_loads(*p.fem, scene);
   p.scene = std::move(scene);
   return p;
-}
-
-Problem load_problem(const std::filesystem::path& scene_file) {
-  return make_problem(read_scene(scene_file));
 }
 
 }  // namespace stvkc

@@ -1,7 +1,6 @@
 #pragma once
 // A scene made ready to simulate: the scene, its checked mesh, the FEM over the free DOFs and the
 // nodal loads. The one place that ties scene, mesh and FEM together.
-#include <filesystem>
 #include <memory>
 #include <vector>
 
@@ -19,7 +18,8 @@ struct Problem {
   const Mesh& mesh() const { return fem->mesh(); }
 };
 
-Problem load_problem(const std::filesystem::path& scene_file);
-Problem make_problem(Scene scene);  // for scenes built in code (tests)
+// From a parsed Scene or one built in code (tests): reading a scene file is a later stage
+// (sim/load_problem.hpp), so that fem does not depend on the TOML format.
+Problem make_problem(Scene scene);
 
 }  // namespace stvkc
