@@ -10,18 +10,6 @@
 
 namespace stvkc {
 
-const char* load_kind_name(Load::Kind kind) {
-  switch (kind) {
-    case Load::Kind::Gravity:
-      return "gravity";
-    case Load::Kind::Traction:
-      return "traction";
-    case Load::Kind::Point:
-      return "point";
-  }
-  return "?";
-}
-
 namespace {
 
 constexpr int kDim = 2;

@@ -23,6 +23,4 @@ std::vector<NodalLoad> assemble_loads(const StvkFem<2>& fem, const Scene& scene)
 // Σ of the loads active at time t, over all DOFs.
 Eigen::VectorXd external_force(const std::vector<NodalLoad>& loads, double t, int num_dofs);
 
-const char* load_kind_name(Load::Kind kind);
-
 }  // namespace stvkc

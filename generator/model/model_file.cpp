@@ -16,7 +16,7 @@
 #include "common/error.hpp"
 #include "common/pairs.hpp"
 #include "common/sha256.hpp"
-#include "fem/loads.hpp"
+#include "scene/scene.hpp"
 
 namespace stvkc {
 
@@ -306,9 +306,7 @@ class ModelReader {
 };
 
 Load::Kind parse_kind(const std::string& file, const std::string& kind) {
-  if (kind == "gravity") return Load::Kind::Gravity;
-  if (kind == "traction") return Load::Kind::Traction;
-  if (kind == "point") return Load::Kind::Point;
+  if (const auto k = load_kind_from_name(kind)) return *k;
   fail("{}: unknown load kind '{}'", file, kind);
 }
 

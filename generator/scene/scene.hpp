@@ -1,10 +1,13 @@
 #pragma once
 // A scene as read from scene.toml: what to build. Every key is documented in the README.
 #include <Eigen/Core>
+#include <array>
+#include <cstddef>
 #include <filesystem>
 #include <limits>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace stvkc {
@@ -45,6 +48,22 @@ struct Load {
   double end = std::numeric_limits<double>::infinity();
   bool active(double t) const { return t >= start && t <= end; }
 };
+
+// How scene files and model files spell each Load::Kind, indexed by it: the one table that the
+// scene parser, the model writer and the model reader use, so that a kind has one spelling.
+inline constexpr std::array<std::string_view, 3> kLoadKindNames = {"gravity", "traction", "point"};
+static_assert(kLoadKindNames.size() == static_cast<std::size_t>(Load::Kind::Point) + 1,
+              "a name for every Load::Kind");
+
+constexpr std::string_view load_kind_name(Load::Kind kind) {
+  return kLoadKindNames[static_cast<std::size_t>(kind)];
+}
+
+constexpr std::optional<Load::Kind> load_kind_from_name(std::string_view name) {
+  for (std::size_t k = 0; k < kLoadKindNames.size(); ++k)
+    if (kLoadKindNames[k] == name) return static_cast<Load::Kind>(k);
+  return std::nullopt;
+}
 
 struct Damping {
   double mass = 0.0;       // Rayleigh alpha (1/s)

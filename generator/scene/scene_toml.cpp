@@ -508,24 +508,28 @@ VertexSelector Reader::read_selector(const toml::table& t, const std::string& pa
 }
 
 Load Reader::read_load(const toml::table& t, const std::string& path) const {
-  auto kind = require(choice(t, path, "kind", {"gravity", "traction", "point"}), t, path, "kind",
-                      "kind = \"gravity\" (or \"traction\", \"point\")");
+  auto kind = require(
+      choice(t, path, "kind", Keys(kLoadKindNames.begin(), kLoadKindNames.end())), t, path, "kind",
+      fmt::format("kind = \"{}\" (or \"{}\")", kLoadKindNames[0],
+                  fmt::join(kLoadKindNames.begin() + 1, kLoadKindNames.end(), "\", \"")));
   Load load;
+  load.kind = *load_kind_from_name(kind.value);  // choice() admitted only the table's names
   std::string_view value_key;
-  if (kind.value == "gravity") {
-    check_keys(t, path, {"kind", "acceleration", "start", "end"}, "a gravity load takes");
-    load.kind = Load::Kind::Gravity;
-    value_key = "acceleration";
-  } else if (kind.value == "traction") {
-    check_keys(t, path, {"kind", "traction", "box", "vertices", "group", "start", "end"},
-               "a traction load takes");
-    load.kind = Load::Kind::Traction;
-    value_key = "traction";
-  } else {
-    check_keys(t, path, {"kind", "force", "box", "vertices", "group", "start", "end"},
-               "a point load takes");
-    load.kind = Load::Kind::Point;
-    value_key = "force";
+  switch (load.kind) {
+    case Load::Kind::Gravity:
+      check_keys(t, path, {"kind", "acceleration", "start", "end"}, "a gravity load takes");
+      value_key = "acceleration";
+      break;
+    case Load::Kind::Traction:
+      check_keys(t, path, {"kind", "traction", "box", "vertices", "group", "start", "end"},
+                 "a traction load takes");
+      value_key = "traction";
+      break;
+    case Load::Kind::Point:
+      check_keys(t, path, {"kind", "force", "box", "vertices", "group", "start", "end"},
+                 "a point load takes");
+      value_key = "force";
+      break;
   }
   load.value = require(vector(t, path, value_key), t, path, value_key,
                        fmt::format("{} = [0.0, -1.0]", value_key))
