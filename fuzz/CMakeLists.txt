@@ -1,5 +1,5 @@
 # libFuzzer targets, one per parser (configure with -DSTVKC_FUZZ=ON and clang; scripts/fuzz.sh
-# does both). The whole precompiler library is instrumented with AddressSanitizer and
+# does both). Every stage library of the precompiler is instrumented with AddressSanitizer and
 # UndefinedBehaviorSanitizer and libFuzzer's coverage, so a finding anywhere below a parser shows.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "STVKC_FUZZ=ON needs clang for libFuzzer (found ${CMAKE_CXX_COMPILER_ID}); "
@@ -8,7 +8,9 @@ endif()
 
 set(STVKC_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                      -fno-sanitize-recover=undefined)
-target_compile_options(stvkc_core PRIVATE ${STVKC_FUZZ_FLAGS})
+foreach(_stage_library IN LISTS STVKC_STAGE_LIBRARIES)
+  target_compile_options(${_stage_library} PRIVATE ${STVKC_FUZZ_FLAGS})
+endforeach()
 
 function(stvkc_fuzz_target name)
   add_executable(${name} ${ARGN})

@@ -1,30 +1,62 @@
-# The offline precompiler: a library (stvkc_core) that tests and benchmarks link, and the CLI.
-file(GLOB_RECURSE STVKC_CORE_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/mesh/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/fem/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/basis/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/reduced/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/model/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/report/*.cpp)
-add_library(stvkc_core STATIC ${STVKC_CORE_SOURCES})
-target_include_directories(stvkc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(stvkc_core PUBLIC Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus
-                                        Spectra::Spectra nlohmann_json::nlohmann_json
-                                        stvk_runtime)
-target_compile_definitions(stvkc_core PUBLIC STVKC_VERSION="${PROJECT_VERSION}")
+# The offline precompiler: one static library per stage, linked in the stage order of DESIGN.md,
+# and the CLI on top. Each stage links only earlier stages, so the library graph has no back-edge.
+#
+# Headers are included as "<stage>/file.hpp". So that a later stage's header does not even
+# compile in an earlier stage, a stage does not see generator/ itself: it sees an include root
+# (in the build tree) that holds links to its own and the earlier stage folders only, and passes
+# it on to the stages that link it. A stage with a folder but no target here is not seen at all.
+set(STVKC_STAGES common mesh scene fem basis reduced model sim report cli)
+set(_stvkc_seen)
+foreach(_stage IN LISTS STVKC_STAGES)
+  list(APPEND _stvkc_seen ${_stage})
+  set(_root "${CMAKE_CURRENT_BINARY_DIR}/stage_include/${_stage}")
+  file(MAKE_DIRECTORY "${_root}")
+  foreach(_visible IN LISTS _stvkc_seen)
+    file(CREATE_LINK "${CMAKE_CURRENT_SOURCE_DIR}/${_visible}" "${_root}/${_visible}" SYMBOLIC)
+  endforeach()
+  set(STVKC_STAGE_INCLUDE_${_stage} "${_root}")
+endforeach()
+
+# stvkc_add_stage(<stage> [PUBLIC ...] [PRIVATE ...]): the library stvkc_<stage> from
+# <stage>/*.cpp, with the stage's include root; the arguments go to target_link_libraries.
+set(STVKC_STAGE_LIBRARIES)
+function(stvkc_add_stage stage)
+  file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*.cpp)
+  add_library(stvkc_${stage} STATIC ${_sources})
+  target_include_directories(stvkc_${stage} PUBLIC
+                             $<BUILD_INTERFACE:${STVKC_STAGE_INCLUDE_${stage}}>)
+  target_link_libraries(stvkc_${stage} ${ARGN})
+  set(STVKC_STAGE_LIBRARIES ${STVKC_STAGE_LIBRARIES} stvkc_${stage} PARENT_SCOPE)
+endfunction()
+
+stvkc_add_stage(common PUBLIC fmt::fmt)
 # Companions found at run time (common/tool_paths.cpp): the renderer runs on the interpreter that
 # has Jinja2 (scripts/build.sh picks it); `stvkc report` compiles generated code with this
-# compiler against the runtime and Eigen.
+# compiler against the runtime and Eigen. Only paths: common itself does not use Eigen.
 get_target_property(_eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 list(GET _eigen_include 0 _eigen_include)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/common/tool_paths.cpp PROPERTIES
   COMPILE_DEFINITIONS "STVKC_PYTHON=\"${Python3_EXECUTABLE}\";STVKC_RENDER_SCRIPT=\"${CMAKE_CURRENT_SOURCE_DIR}/render/stvkc_render.py\";STVKC_RUNTIME_INCLUDE=\"${PROJECT_SOURCE_DIR}/runtime\";STVKC_EIGEN_INCLUDE=\"${_eigen_include}\";STVKC_CXX=\"${CMAKE_CXX_COMPILER}\";STVKC_SOLVER_DRIVER=\"${CMAKE_CURRENT_SOURCE_DIR}/report_driver/solver_driver.cpp\"")
+target_compile_definitions(stvkc_common PUBLIC STVKC_VERSION="${PROJECT_VERSION}")
+
+stvkc_add_stage(mesh PUBLIC stvkc_common Eigen3::Eigen)
+stvkc_add_stage(scene PUBLIC stvkc_mesh Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus)
+stvkc_add_stage(fem PUBLIC stvkc_scene Eigen3::Eigen)
+stvkc_add_stage(basis PUBLIC stvkc_fem Eigen3::Eigen PRIVATE Spectra::Spectra)
+# reduced's evaluators take the runtime's settings (stvk/settings.hpp) in their headers.
+stvkc_add_stage(reduced PUBLIC stvkc_basis Eigen3::Eigen stvk_runtime)
+stvkc_add_stage(model PUBLIC stvkc_reduced PRIVATE nlohmann_json::nlohmann_json)
+stvkc_add_stage(sim PUBLIC stvkc_reduced Eigen3::Eigen)
+stvkc_add_stage(report PUBLIC stvkc_reduced Eigen3::Eigen PRIVATE stvkc_sim stvkc_model)
+
+# Tests, benchmarks and fuzz targets may use every stage.
+add_library(stvkc_core INTERFACE)
+target_link_libraries(stvkc_core INTERFACE ${STVKC_STAGE_LIBRARIES})
+set(STVKC_STAGE_LIBRARIES ${STVKC_STAGE_LIBRARIES} PARENT_SCOPE)
 
 file(GLOB STVKC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(stvkc ${STVKC_CLI_SOURCES})
-target_link_libraries(stvkc PRIVATE stvkc_core)
+target_include_directories(stvkc PRIVATE ${STVKC_STAGE_INCLUDE_cli})
+target_link_libraries(stvkc PRIVATE stvkc_report stvkc_sim stvkc_model stvkc_basis)
 
 set_target_properties(stvkc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
