@@ -52,7 +52,9 @@ stvkc_add_stage(report PUBLIC stvkc_reduced Eigen3::Eigen PRIVATE stvkc_sim stvk
 # Tests, benchmarks and fuzz targets may use every stage.
 add_library(stvkc_core INTERFACE)
 target_link_libraries(stvkc_core INTERFACE ${STVKC_STAGE_LIBRARIES})
+# For fuzz/ (instrumenting every stage) and the layering test (the order).
 set(STVKC_STAGE_LIBRARIES ${STVKC_STAGE_LIBRARIES} PARENT_SCOPE)
+set(STVKC_STAGES ${STVKC_STAGES} PARENT_SCOPE)
 
 file(GLOB STVKC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(stvkc ${STVKC_CLI_SOURCES})

@@ -7,6 +7,11 @@ target_compile_definitions(stvkc_tests PRIVATE
   STVKC_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(stvkc_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 
+# No generator file includes a later stage (the order is generator/CMakeLists.txt's).
+add_test(NAME layering
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/layering/check_layering.py
+                 --root ${PROJECT_SOURCE_DIR} --stages ${STVKC_STAGES})
+
 # --- Generated code (renderer, golden files, generated models) -----------------------------------
 # The renderer's unit tests, the golden files (generated/) and a compile-and-compare check of
 # synthetic models with every C++ compiler found (-Werror).
