@@ -27,6 +27,7 @@ if(STVKC_NATIVE)
     STVKC_MACHINE_JSON="${CMAKE_CURRENT_BINARY_DIR}/machine.json")
 endif()
 if(TARGET bench_runtime)
+  target_link_libraries(bench_runtime PRIVATE nlohmann_json::nlohmann_json)  # reads machine.json
   target_compile_definitions(bench_runtime PRIVATE
     STVKC_MACHINE_JSON="${CMAKE_CURRENT_BINARY_DIR}/machine.json")
 endif()

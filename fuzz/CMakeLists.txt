@@ -31,4 +31,5 @@ foreach(_target IN ITEMS gmsh triangle basis model)
   stvkc_fuzz_target(fuzz_${_target} fuzz_${_target}.cpp)
   target_link_libraries(fuzz_${_target} PRIVATE stvkc_core)
 endforeach()
+target_link_libraries(fuzz_model PRIVATE nlohmann_json::nlohmann_json)  # mutates the header
 add_custom_target(stvkc_fuzz DEPENDS fuzz_scene fuzz_gmsh fuzz_triangle fuzz_basis fuzz_model)

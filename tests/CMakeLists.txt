@@ -1,7 +1,8 @@
 include(GoogleTest)
 file(GLOB STVKC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(stvkc_tests ${STVKC_TEST_SOURCES})
-target_link_libraries(stvkc_tests PRIVATE stvkc_core GTest::gtest_main)
+# nlohmann_json: test_bad_input edits model files (the model stage uses it only privately).
+target_link_libraries(stvkc_tests PRIVATE stvkc_core nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(stvkc_tests PRIVATE
   STVKC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   STVKC_BINARY_DIR="${PROJECT_BINARY_DIR}")
