@@ -4,9 +4,9 @@
 #include <benchmark/benchmark.h>
 
 #include "basis/build_basis.hpp"
+#include "common/pairs.hpp"
 #include "reduced/coefficients.hpp"
-#include "reduced/pairs.hpp"
-#include "scene/scene_toml.hpp"
+#include "sim/load_problem.hpp"
 
 namespace {
 

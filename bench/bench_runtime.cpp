@@ -54,13 +54,14 @@
 #include <string>
 #include <vector>
 
+#include "common/pairs.hpp"
 #include "fem/problem.hpp"
 #include "model/model_file.hpp"
-#include "reduced/pairs.hpp"
 #include "reduced/precompute.hpp"
 #include "reduced/projected_model.hpp"
 #include "reduced/reference_evaluator.hpp"
 #include "runtime_bench.hpp"
+#include "sim/load_problem.hpp"
 #include "stvk/newmark.hpp"
 
 #ifdef STVKC_HAVE_BENCH_MODELS

@@ -1,11 +1,17 @@
 include(GoogleTest)
 file(GLOB STVKC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(stvkc_tests ${STVKC_TEST_SOURCES})
-target_link_libraries(stvkc_tests PRIVATE stvkc_core GTest::gtest_main)
+# nlohmann_json: test_bad_input edits model files (the model stage uses it only privately).
+target_link_libraries(stvkc_tests PRIVATE stvkc_core nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(stvkc_tests PRIVATE
   STVKC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   STVKC_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(stvkc_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+
+# No generator file includes a later stage (the order is generator/CMakeLists.txt's).
+add_test(NAME layering
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/layering/check_layering.py
+                 --root ${PROJECT_SOURCE_DIR} --stages ${STVKC_STAGES})
 
 # --- Generated code (renderer, golden files, generated models) -----------------------------------
 # The renderer's unit tests, the golden files (generated/) and a compile-and-compare check of

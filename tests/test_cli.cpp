@@ -15,8 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "basis/modes.hpp"
 #include "fem/problem.hpp"
-#include "sim/modes.hpp"
+#include "sim/load_problem.hpp"
 #include "sim/static_solve.hpp"
 
 namespace stvkc {
