@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "common/pairs.hpp"
 #include "model/model_file.hpp"
-#include "reduced/pairs.hpp"
 #include "reduced/reference_evaluator.hpp"
 #include "stvk/table_kernel.hpp"
 
