@@ -25,10 +25,17 @@
 # `cmake --install`, through find_package(stvkc) (the installed stvkc, templates and renderer).
 include_guard(GLOBAL)
 
+# A build folder configured before the renderer became a package (generator/render/stvkc_render/)
+# caches the old script path; drop it so the folder below is used.
+if(STVKC_RENDER_SCRIPT MATCHES "/stvkc_render\\.py$")
+  unset(STVKC_RENDER_SCRIPT CACHE)
+  unset(STVKC_RENDER_SCRIPT)
+endif()
 if(NOT DEFINED STVKC_RENDER_SCRIPT)
-  # In the source tree: this file is <src>/cmake/StvkcModel.cmake.
+  # In the source tree: this file is <src>/cmake/StvkcModel.cmake. The renderer is the folder
+  # generator/render, run as a script (its __main__.py imports the stvkc_render package beside it).
   get_filename_component(_stvkc_root "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
-  set(STVKC_RENDER_SCRIPT "${_stvkc_root}/generator/render/stvkc_render.py")
+  set(STVKC_RENDER_SCRIPT "${_stvkc_root}/generator/render")
   set(STVKC_TEMPLATES_DIR "${_stvkc_root}/templates")
 endif()
 if(NOT DEFINED STVKC_PYTHON)
@@ -42,7 +49,7 @@ endif()
 # The command line of the renderer, for `stvkc generate` and for scripts:
 #   ${STVKC_PYTHON} ${STVKC_RENDER_SCRIPT} MODEL.json -o DIR [--form F] [--scalar S]
 set(STVKC_PYTHON "${STVKC_PYTHON}" CACHE INTERNAL "Python 3 with Jinja2 that runs the renderer")
-set(STVKC_RENDER_SCRIPT "${STVKC_RENDER_SCRIPT}" CACHE INTERNAL "the stvkc renderer script")
+set(STVKC_RENDER_SCRIPT "${STVKC_RENDER_SCRIPT}" CACHE INTERNAL "the stvkc renderer (a folder)")
 set(STVKC_TEMPLATES_DIR "${STVKC_TEMPLATES_DIR}" CACHE INTERNAL "the stvkc templates folder")
 
 function(stvk_add_model target)
@@ -104,9 +111,8 @@ function(stvk_add_model target)
   endforeach()
   # Re-plan when the scene changes (its name, form or mesh may have changed), or the rule that
   # resolves the form.
-  get_filename_component(_render_dir "${STVKC_RENDER_SCRIPT}" DIRECTORY)
-  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_input}"
-                                                                 "${_render_dir}/forms.py")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+                                        "${_input}" "${STVKC_RENDER_SCRIPT}/stvkc_render/forms.py")
 
   set(_dir "${CMAKE_CURRENT_BINARY_DIR}/${target}")
   set(_json "${_dir}/${_name}.json")
@@ -154,8 +160,8 @@ function(stvk_add_model target)
     list(APPEND _render_args --name "${ARG_NAME}")
   endif()
   file(GLOB _templates CONFIGURE_DEPENDS "${STVKC_TEMPLATES_DIR}/*.j2")
-  get_filename_component(_render_dir "${STVKC_RENDER_SCRIPT}" DIRECTORY)
-  file(GLOB _render_sources CONFIGURE_DEPENDS "${_render_dir}/*.py")
+  file(GLOB _render_sources CONFIGURE_DEPENDS "${STVKC_RENDER_SCRIPT}/*.py"
+       "${STVKC_RENDER_SCRIPT}/stvkc_render/*.py")
   add_custom_command(
     OUTPUT ${_outputs}
     COMMAND "${STVKC_PYTHON}" "${STVKC_RENDER_SCRIPT}" ${_render_args}
@@ -198,7 +204,8 @@ if(PROJECT_NAME STREQUAL "stvkc" AND CMAKE_CURRENT_LIST_DIR STREQUAL "${PROJECT_
             RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
     install(DIRECTORY "${PROJECT_SOURCE_DIR}/runtime/stvk" DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
             FILES_MATCHING PATTERN "*.hpp")
-    # share/stvkc/render/stvkc_render.py finds share/stvkc/templates beside it (../templates).
+    # share/stvkc/render/ (__main__.py and the stvkc_render package) finds share/stvkc/templates
+    # beside it (../templates).
     install(DIRECTORY "${PROJECT_SOURCE_DIR}/generator/render/"
             DESTINATION "${_share}/render" FILES_MATCHING PATTERN "*.py"
             PATTERN "__pycache__" EXCLUDE)

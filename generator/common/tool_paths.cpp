@@ -34,7 +34,7 @@ std::string python_interpreter() { return env_or("STVKC_PYTHON", STVKC_PYTHON); 
 
 fs::path render_script() {
   return env_or("STVKC_RENDER_SCRIPT",
-                installed_or("share/stvkc/render/stvkc_render.py", STVKC_RENDER_SCRIPT).string());
+                installed_or("share/stvkc/render", STVKC_RENDER_SCRIPT).string());
 }
 
 fs::path runtime_include_dir() {

@@ -27,16 +27,15 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "generator", "render"))
 
-import model_file  # noqa: E402
-import stvkc_render  # noqa: E402
+from stvkc_render import cli, model_file  # noqa: E402
 
 UPDATE_HINT = "STVKC_UPDATE_GOLDEN=1 ctest -R golden"
 
 
 def render_to(model_path, out_dir):
     model = model_file.load(model_path)
-    files, _ = stvkc_render.render(model, model.form, model.scalar)
-    stvkc_render.write_outputs(files, out_dir, model.name)
+    files, _ = cli.render(model, model.form, model.scalar)
+    cli.write_outputs(files, out_dir, model.name)
     return files
 
 

@@ -24,8 +24,7 @@ sys.path.insert(0, os.path.join(ROOT, "generator", "render"))
 sys.path.insert(0, os.path.join(ROOT, "tests", "golden"))
 
 import make_synthetic_model  # noqa: E402
-import model_file  # noqa: E402
-import stvkc_render  # noqa: E402
+from stvkc_render import cli, model_file  # noqa: E402
 
 # Tolerances, relative to the norm of the reference: double keeps ~1e-15 per operation and the
 # kernels sum at most a few hundred terms of like size (measured worst ~1e-15 here); float's unit
@@ -176,8 +175,8 @@ def check(args):
             points = [[rng.uniform(-0.8, 0.8) for _ in range(model.r)] for _ in range(3)]
             for form, scalar in renders:
                 name = f"{model_name}_{form}_{scalar}"
-                files, ctx = stvkc_render.render(model, form, scalar, name)
-                stvkc_render.write_outputs(files, os.path.join(work, "gen"), name)
+                files, ctx = cli.render(model, form, scalar, name)
+                cli.write_outputs(files, os.path.join(work, "gen"), name)
                 variants.append({
                     "name": name, "model": model, "scalar": scalar, "points": points,
                     "stiffness": ctx["stiffness"], "embed": model.embed_mesh,

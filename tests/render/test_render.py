@@ -18,12 +18,8 @@ ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "generator", "render"))
 sys.path.insert(0, os.path.join(ROOT, "tests", "golden"))
 
-import emit  # noqa: E402
-import forms  # noqa: E402
-import literals  # noqa: E402
 import make_synthetic_model  # noqa: E402
-import model_file  # noqa: E402
-import stvkc_render  # noqa: E402
+from stvkc_render import cli, forms, literals, model_file  # noqa: E402
 
 
 def nearest_float32(x: Fraction):
@@ -91,7 +87,7 @@ class Fixture(unittest.TestCase):
 
     def render_text(self, path, form="auto", scalar="double"):
         model = model_file.load(path)
-        files, ctx = stvkc_render.render(model, form, scalar)
+        files, ctx = cli.render(model, form, scalar)
         return "".join(files[k] for k in sorted(files)), files, ctx
 
 
@@ -155,7 +151,7 @@ class ModelFileChecks(Fixture):
         os.remove(p[:-5] + ".bin")
         err = io.StringIO()
         with redirect_stderr(err):
-            rc = stvkc_render.main([p, "-o", os.path.join(self.tmp, "out")])
+            rc = cli.main([p, "-o", os.path.join(self.tmp, "out")])
         self.assertEqual(rc, 1)
         self.assertIn("stvkc_render: error:", err.getvalue())
         self.assertIn("payload", err.getvalue())
@@ -180,7 +176,7 @@ class Rendering(Fixture):
         for k in range(2):
             out = os.path.join(self.tmp, f"out{k}")
             with redirect_stderr(io.StringIO()):
-                self.assertEqual(stvkc_render.main([p, "-o", out, "--form", "table"]), 0)
+                self.assertEqual(cli.main([p, "-o", out, "--form", "table"]), 0)
             files = {}
             for fname in os.listdir(out):
                 with open(os.path.join(out, fname), "rb") as f:
@@ -192,16 +188,16 @@ class Rendering(Fixture):
     def test_auto_form_threshold(self):
         small = model_file.load(self.make("--r", str(forms.AUTO_UNROLLED_MAX_R), name="small"))
         big = model_file.load(self.make("--r", str(forms.AUTO_UNROLLED_MAX_R + 1), name="big"))
-        self.assertEqual(stvkc_render.render(small, "auto", "double")[1]["form"], "unrolled")
-        self.assertEqual(stvkc_render.render(big, "auto", "double")[1]["form"], "table")
+        self.assertEqual(cli.render(small, "auto", "double")[1]["form"], "unrolled")
+        self.assertEqual(cli.render(big, "auto", "double")[1]["form"], "table")
 
     def test_table_c4_layout_threshold(self):
         # The full C4 table up to forms.DENSE_C4_MAX_R, its packed triangle above.
         r = forms.DENSE_C4_MAX_R
         small = model_file.load(self.make("--r", str(r), name="small"))
         big = model_file.load(self.make("--r", str(r + 1), name="big"))
-        small_cpp = stvkc_render.render(small, "table", "double")[0]["small.cpp"]
-        big_cpp = stvkc_render.render(big, "table", "double")[0]["big.cpp"]
+        small_cpp = cli.render(small, "table", "double")[0]["small.cpp"]
+        big_cpp = cli.render(big, "table", "double")[0]["big.cpp"]
         P, padded = r * (r + 1) // 2, -(-(r * (r + 1) // 2) // 8) * 8
         self.assertIn(f"constexpr int kC4Size = {P * padded};", small_cpp)
         self.assertIn("kC4Full[kC4Size]", small_cpp)
@@ -255,18 +251,18 @@ class Rendering(Fixture):
 
     def test_strict_undefined(self):
         tdir = os.path.join(self.tmp, "templates")
-        shutil.copytree(emit.default_templates_dir(), tdir)
+        shutil.copytree(cli.default_templates_dir(), tdir)
         with open(os.path.join(tdir, "model.hpp.j2"), "a") as f:
             f.write("{{ no_such_variable }}\n")
         import jinja2
         with self.assertRaises(jinja2.UndefinedError):
-            stvkc_render.render(model_file.load(self.make()), templates_dir=tdir)
+            cli.render(model_file.load(self.make()), templates_dir=tdir)
 
     def test_expect_form_mismatch_is_an_error(self):
         p = self.make()  # r = 4: auto resolves to unrolled
         err = io.StringIO()
         with redirect_stderr(err):
-            rc = stvkc_render.main([p, "-o", os.path.join(self.tmp, "o"), "--expect-form",
+            rc = cli.main([p, "-o", os.path.join(self.tmp, "o"), "--expect-form",
                                     "table"])
         self.assertEqual(rc, 1)
         self.assertIn("re-run cmake", err.getvalue())
@@ -276,7 +272,7 @@ class Rendering(Fixture):
         out = io.StringIO()
         with redirect_stdout(out):
             size = str(forms.AUTO_UNROLLED_MAX_R)  # a cut that auto unrolls
-            self.assertEqual(stvkc_render.main(["--plan", p, "--size", size, "--name", "cut"]), 0)
+            self.assertEqual(cli.main(["--plan", p, "--size", size, "--name", "cut"]), 0)
         lines = dict(line.split("=", 1) for line in out.getvalue().splitlines())
         self.assertEqual((lines["name"], lines["form"], lines["outputs"]),
                          ("cut", "unrolled", "cut.hpp"))
@@ -284,7 +280,7 @@ class Rendering(Fixture):
     def test_plan(self):
         out = io.StringIO()
         with redirect_stdout(out):
-            rc = stvkc_render.main(["--plan", os.path.join(ROOT, "examples", "cantilever",
+            rc = cli.main(["--plan", os.path.join(ROOT, "examples", "cantilever",
                                                            "scene.toml")])
         self.assertEqual(rc, 0)
         lines = dict(line.split("=", 1) for line in out.getvalue().splitlines())

@@ -15,7 +15,7 @@ Both forms evaluate, over the P = r (r + 1) / 2 pairs p(i, j) = j (j + 1) / 2 + 
 and from them f = (K0 + 3 M3 + 4 M4) q, K = K0 + 6 M3 + 12 M4, W = sum_p z_p (K0_p / 2 + m3_p +
 m4_p), mirroring the upper triangle.
 """
-import literals
+from . import literals
 
 # From bench/bench_runtime on the bench scene (beam_r<r>_<form>_f64/step, medians of 3, g++ 12 -O3
 # -march=native, three runs on a quiet machine after the table form's C4 went to the full table

@@ -1,9 +1,10 @@
-#!/usr/bin/env python3
 """stvkc_render: turns an stvkc model file into C++ (a header, and a .cpp for large tables).
 
-    python3 generator/render/stvkc_render.py MODEL.json -o DIR [--form auto|unrolled|table]
-                                             [--scalar double|float] [--name NAME]
-    python3 generator/render/stvkc_render.py --plan SCENE [--form ...]   (for build systems)
+    python3 generator/render MODEL.json -o DIR [--form auto|unrolled|table]
+                             [--scalar double|float] [--name NAME]
+    python3 generator/render --plan SCENE [--form ...]   (for build systems)
+
+(or `python3 -m stvkc_render ...` with generator/render on PYTHONPATH).
 
 Form and scalar default to the model's codegen settings. The output depends only on the model
 file, the options and the templates: same input, same bytes.
@@ -13,18 +14,22 @@ import os
 import sys
 import tomllib
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from . import context, emit, forms, literals, model_file
 
-import context  # noqa: E402
-import emit  # noqa: E402
-import forms  # noqa: E402
-import literals  # noqa: E402
-import model_file  # noqa: E402
+
+def default_templates_dir():
+    """share/stvkc/templates of an install (this file is share/stvkc/render/stvkc_render/cli.py),
+    else templates/ of the source tree (generator/render/stvkc_render/cli.py)."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    installed = os.path.normpath(os.path.join(here, "..", "..", "templates"))
+    if os.path.isfile(os.path.join(installed, "model.hpp.j2")):
+        return installed
+    return os.path.normpath(os.path.join(here, "..", "..", "..", "templates"))
 
 
 def render(model, form="auto", scalar="double", name=None, templates_dir=None):
     """{file name: text} for one model."""
-    env = emit.environment(templates_dir or emit.default_templates_dir())
+    env = emit.environment(templates_dir or default_templates_dir())
     ctx = context.build(model, form, scalar, name or model.name)
     files = {}
     for fname in forms.output_files(ctx["name"], ctx["form"], model.embed_mesh):
@@ -170,7 +175,3 @@ def main(argv=None):
         print(f"stvkc_render: {ctx['name']}: r = {model.r}, {ctx['form']}, {ctx['scalar']} -> "
               f"{', '.join(sorted(files))}", file=sys.stderr)
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

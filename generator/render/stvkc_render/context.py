@@ -10,8 +10,8 @@ Leave-out rules (only what the scene needs is emitted):
 """
 import os
 
-import forms
-import literals
+from . import forms
+from . import literals
 
 TEMPLATE_HPP = "model.hpp.j2"
 TEMPLATE_CPP = "model.cpp.j2"
