@@ -13,6 +13,13 @@ gtest_discover_tests(stvkc_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVE
 add_test(NAME render_unit
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/render/test_render.py)
 add_test(NAME golden COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/golden/check_golden.py)
+# One model-file contract: the C++ reader (model_check) and the renderer's reader give the same
+# verdict on every corrupted model tests/model_contract writes, and on the valid ones.
+add_executable(stvkc_model_check model_check.cpp)
+target_link_libraries(stvkc_model_check PRIVATE stvkc_core)
+add_test(NAME model_contract
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/model_contract/check_contract.py
+                 --cxx-reader $<TARGET_FILE:stvkc_model_check>)
 find_program(STVKC_GXX NAMES g++)
 find_program(STVKC_CLANGXX NAMES clang++)
 set(_stvkc_compilers)

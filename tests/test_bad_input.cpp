@@ -517,15 +517,15 @@ TEST_F(BadInput, ModelHeaderEditedByHand) {
   expect_edit([](Json& j) { j["payload"]["arrays"]["K0"]["offset"] = 1e18; },
               {"m.json: key 'payload.arrays.K0.offset'"});
   expect_edit([](Json& j) { j["payload"]["arrays"]["K0"]["dtype"] = 64; },
-              {"m.json: array 'K0' should be f64"});
+              {"m.json: key 'payload.arrays.K0.dtype' has the wrong type"});
   expect_edit([](Json& j) { j["payload"]["arrays"]["K0"] = 7; }, {"m.json: array 'K0'"});
   expect_edit([](Json& j) { j["format"] = 1; }, {"m.json: not an stvkc model file"});
   expect_edit([](Json& j) { j["loads"][0]["kind"] = "wind"; },
-              {"m.json: unknown load kind 'wind'"});
+              {"m.json: key 'loads[0].kind' is 'wind', expected one of gravity"});
   expect_edit([](Json& j) { j["loads"][0]["array"] = "load_7"; },
               {"m.json: the payload has no array 'load_7'"});
   expect_edit([](Json& j) { j["integrator"]["dt"] = -0.001; },
-              {"m.json: integrator settings out of range (dt = -0.001"});
+              {"m.json: key 'integrator.dt' = -0.001, expected a finite number > 0"});
   // A number too large for a double is a JSON error, not a crash.
   write("m.json", replaced(good.dump(2), "\"dt\": 0.001", "\"dt\": 1e999"));
   expect_model_error({"m.json: not a valid model header"});

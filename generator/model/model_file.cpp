@@ -1,18 +1,23 @@
 #include "model/model_file.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 
+#include "common/cxx_name.hpp"
 #include "common/error.hpp"
 #include "common/sha256.hpp"
 #include "fem/loads.hpp"
@@ -150,6 +155,9 @@ void write_model(const ReducedModel& m, const std::filesystem::path& header) {
 
 namespace {
 
+// The checks are docs/model_format.md's "What both readers check", in that order; the renderer's
+// reader (generator/render/stvkc_render/model_file.py) applies the same ones and
+// tests/model_contract requires both to give the same verdict on every corrupted file.
 class ModelReader {
  public:
   explicit ModelReader(const std::filesystem::path& header) : file_(header.string()) {
@@ -171,26 +179,6 @@ class ModelReader {
           "{}: model format version {}, but this stvkc reads version {}; re-run stvkc precompute "
           "with this version",
           file_, version, kModelFormatVersion);
-    const Json& payload = at(j_, "payload");
-    std::filesystem::path bin = header.parent_path() / get<std::string>(payload, "file");
-    std::ifstream b(bin, std::ios::binary);
-    if (!b)
-      fail("{}: the model payload {} is missing; keep it beside the header", file_, bin.string());
-    std::stringstream ss;
-    ss << b.rdbuf();
-    bytes_ = ss.str();
-    const auto expected = get<size_t>(payload, "bytes");
-    if (bytes_.size() != expected)
-      fail(
-          "{}: the payload has {} bytes but the header says {}; the file is truncated or was "
-          "replaced: re-run stvkc precompute",
-          bin.string(), bytes_.size(), expected);
-    if (sha256_hex(bytes_) != get<std::string>(payload, "sha256"))
-      fail(
-          "{}: the payload does not match the SHA-256 in {}; it was edited or corrupted: re-run "
-          "stvkc precompute",
-          bin.string(), file_);
-    arrays_ = &at(payload, "arrays");
   }
 
   const Json& root() const { return j_; }
@@ -217,6 +205,34 @@ class ModelReader {
       fail("{}: key '{}' has the wrong type ({})", file_, path_to(v), v.type_name());
     }
   }
+  // An integer key in [lo, hi].
+  template <typename T>
+  T get_in(const Json& obj, const char* key, T lo, T hi) const {
+    const T v = get<T>(obj, key);
+    if (v < lo || v > hi)
+      fail("{}: key '{}' = {}, out of range ({} to {})", file_, path_to(obj[key]), v, lo, hi);
+    return v;
+  }
+  // A finite number key; `ok` states the range, `expected` says it in the message.
+  template <typename Ok>
+  double number(const Json& obj, const char* key, Ok ok, const char* expected) const {
+    const double v = get<double>(obj, key);
+    if (!std::isfinite(v) || !ok(v))
+      fail("{}: key '{}' = {}, expected a finite number{}", file_, path_to(obj[key]), v, expected);
+    return v;
+  }
+  double number(const Json& obj, const char* key) const {
+    return number(
+        obj, key, [](double) { return true; }, "");
+  }
+  std::string choice(const Json& obj, const char* key,
+                     std::initializer_list<std::string_view> allowed) const {
+    std::string v = get<std::string>(obj, key);
+    if (std::find(allowed.begin(), allowed.end(), v) == allowed.end())
+      fail("{}: key '{}' is '{}', expected one of {}", file_, path_to(obj[key]), v,
+           fmt::join(allowed, ", "));
+    return v;
+  }
   const Json& at(const Json& obj, const char* key) const {
     if (!obj.is_object())
       fail("{}: key '{}' has the wrong type ({}); expected an object with '{}'", file_,
@@ -227,50 +243,136 @@ class ModelReader {
     }
     return obj[key];
   }
-  bool has_array(const std::string& name) const { return arrays_->contains(name); }
+  const Json& object(const Json& obj, const char* key) const {
+    const Json& v = at(obj, key);
+    if (!v.is_object())
+      fail("{}: key '{}' has the wrong type ({}); expected an object", file_, path_to(v),
+           v.type_name());
+    return v;
+  }
+  const Json& array(const Json& obj, const char* key) const {
+    const Json& v = at(obj, key);
+    if (!v.is_array())
+      fail("{}: key '{}' has the wrong type ({}); expected an array", file_, path_to(v),
+           v.type_name());
+    return v;
+  }
+
+  // The payload beside the header, its size and SHA-256, and its array directory: every entry
+  // inside the payload, aligned, and no two overlapping (a hand-edited offset could otherwise
+  // make two arrays share bytes and still pass every per-array check).
+  void read_payload(const std::filesystem::path& header) {
+    const Json& payload = object(j_, "payload");
+    const auto name = get<std::string>(payload, "file");
+    if (name.empty() || name == "." || name == ".." ||
+        name.find_first_of(std::string_view("/\0", 2)) != std::string::npos)
+      fail("{}: payload.file '{}' must be a file name beside the header; re-run stvkc precompute",
+           file_, name);
+    const auto expected = get<std::uint64_t>(payload, "bytes");
+    const auto sha = get<std::string>(payload, "sha256");
+    arrays_ = &object(payload, "arrays");
+    const std::filesystem::path bin = header.parent_path() / name;
+    std::ifstream b(bin, std::ios::binary);
+    if (!b)
+      fail("{}: the model payload {} is missing; keep it beside the header", file_, bin.string());
+    std::stringstream ss;
+    ss << b.rdbuf();
+    bytes_ = ss.str();
+    if (bytes_.size() != expected)
+      fail(
+          "{}: the payload has {} bytes but the header says {}; the file is truncated or was "
+          "replaced: re-run stvkc precompute",
+          bin.string(), bytes_.size(), expected);
+    if (sha256_hex(bytes_) != sha)
+      fail(
+          "{}: the payload does not match the SHA-256 in {}; it was edited or corrupted: re-run "
+          "stvkc precompute",
+          bin.string(), file_);
+
+    struct Extent {
+      size_t begin, end;
+      std::string name;
+    };
+    std::vector<Extent> extents;
+    for (const auto& item : arrays_->items()) {
+      const Json& a = item.value();
+      if (!a.is_object())
+        fail("{}: array '{}' is {}, not an object with offset, dtype and shape", file_, item.key(),
+             a.type_name());
+      const auto offset = get<std::uint64_t>(a, "offset");
+      const std::string dtype = choice(a, "dtype", {"f64", "i32"});
+      const Json& s = array(a, "shape");
+      std::vector<long> shape;
+      for (const Json& extent : s) shape.push_back(as<long>(extent));
+      if (shape.size() != 2 || shape[0] < 0 || shape[1] < 0)
+        fail("{}: key '{}' is {}, expected [rows, cols]", file_, path_to(s), s.dump());
+      if (offset % kAlign != 0)
+        fail("{}: key '{}' = {} is not a multiple of {}", file_, path_to(a["offset"]), offset,
+             kAlign);
+      const size_t width = dtype == "f64" ? sizeof(double) : sizeof(int32_t);
+      // Bounds without overflow: rows × cols × width could wrap around for absurd shapes.
+      const auto rows = static_cast<size_t>(shape[0]), cols = static_cast<size_t>(shape[1]);
+      const size_t fit = offset <= bytes_.size() ? (bytes_.size() - offset) / width : 0;
+      if (offset > bytes_.size() || (cols > 0 && rows > fit / cols))
+        fail("{}: array '{}' runs past the end of the payload", file_, item.key());
+      const size_t size = rows * cols * width;
+      if (size > 0) extents.push_back({offset, offset + size, item.key()});
+      layout_[item.key()] = {dtype, shape[0], shape[1], offset};
+    }
+    std::sort(extents.begin(), extents.end(),
+              [](const Extent& a, const Extent& b) { return a.begin < b.begin; });
+    for (size_t k = 1; k < extents.size(); ++k)
+      if (extents[k].begin < extents[k - 1].end)
+        fail("{}: arrays '{}' and '{}' overlap in the payload; re-run stvkc precompute", file_,
+             extents[k - 1].name, extents[k].name);
+  }
 
   // An array with the expected shape, as a column-major Eigen matrix.
   Eigen::MatrixXd f64(const std::string& name, long rows, long cols) const {
-    const char* data = locate(name, "f64", rows, cols, sizeof(double));
+    const char* data = locate(name, "f64", rows, cols);
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> m(rows, cols);
     std::memcpy(m.data(), data, static_cast<size_t>(rows * cols) * sizeof(double));
-    if (!m.allFinite())
-      fail("{}: array '{}' has non-finite values; re-run stvkc precompute", file_, name);
     return m;
   }
   Eigen::MatrixXi i32(const std::string& name, long rows, long cols) const {
-    const char* data = locate(name, "i32", rows, cols, sizeof(int32_t));
+    const char* data = locate(name, "i32", rows, cols);
     Eigen::Matrix<int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> m(rows, cols);
     std::memcpy(m.data(), data, static_cast<size_t>(rows * cols) * sizeof(int32_t));
     return m.cast<int>();
   }
 
+  // Every f64 array of the directory, also those this reader does not use: a NaN anywhere means
+  // the precompute diverged or the file was edited.
+  void check_finite() const {
+    for (const auto& [name, a] : layout_) {
+      if (a.dtype != "f64") continue;
+      const char* p = bytes_.data() + a.offset;
+      for (long k = 0; k < a.rows * a.cols; ++k) {
+        double x;
+        std::memcpy(&x, p + static_cast<size_t>(k) * sizeof x, sizeof x);
+        if (!std::isfinite(x))
+          fail("{}: array '{}' has non-finite values (entry {}); re-run stvkc precompute", file_,
+               name, k);
+      }
+    }
+  }
+
  private:
-  const char* locate(const std::string& name, const char* dtype, long rows, long cols,
-                     size_t width) const {
-    if (!arrays_->is_object() || !arrays_->contains(name))
-      fail("{}: the payload has no array '{}'", file_, name);
-    const Json& a = (*arrays_)[name];
-    if (!a.is_object())
-      fail("{}: array '{}' is {}, not an object with offset, dtype and shape", file_, name,
-           a.type_name());
-    const Json& type = at(a, "dtype");
-    if (type != dtype) fail("{}: array '{}' should be {}, not {}", file_, name, dtype, type.dump());
-    const Json& s = at(a, "shape");
-    if (!s.is_array())
-      fail("{}: key '{}' has the wrong type ({})", file_, path_to(s), s.type_name());
-    std::vector<long> shape;
-    for (const Json& extent : s) shape.push_back(as<long>(extent));
-    if (shape.size() != 2 || shape[0] != rows || shape[1] != cols)
-      fail("{}: array '{}' has shape [{}], expected [{}, {}]; the header is inconsistent", file_,
-           name, fmt::join(shape, ", "), rows, cols);
-    const auto offset = get<size_t>(a, "offset");
-    // Bounds without overflow: rows × cols × width could wrap around for absurd shapes.
-    const size_t fit = offset <= bytes_.size() ? (bytes_.size() - offset) / width : 0;
-    if (rows < 0 || cols < 0 || offset > bytes_.size() ||
-        (cols > 0 && static_cast<size_t>(rows) > fit / static_cast<size_t>(cols)))
-      fail("{}: array '{}' runs past the end of the payload", file_, name);
-    return bytes_.data() + offset;
+  struct Layout {
+    std::string dtype;
+    long rows = 0, cols = 0;
+    size_t offset = 0;
+  };
+
+  const char* locate(const std::string& name, const char* dtype, long rows, long cols) const {
+    const auto it = layout_.find(name);
+    if (it == layout_.end()) fail("{}: the payload has no array '{}'", file_, name);
+    const Layout& a = it->second;
+    if (a.dtype != dtype) fail("{}: array '{}' should be {}, not {}", file_, name, dtype, a.dtype);
+    if (a.rows != rows || a.cols != cols)
+      fail("{}: array '{}' has shape [{}, {}], expected [{}, {}]; the header is inconsistent",
+           file_, name, a.rows, a.cols, rows, cols);
+    return bytes_.data() + a.offset;
   }
 
   // The key path of `node` in the header ("integrator.dt", "loads[0].kind"), for messages.
@@ -303,89 +405,115 @@ class ModelReader {
   Json j_;
   std::string bytes_;
   const Json* arrays_ = nullptr;
+  std::map<std::string, Layout> layout_;
 };
 
-Load::Kind parse_kind(const std::string& file, const std::string& kind) {
+Load::Kind parse_kind(const std::string& kind) {
   if (kind == "gravity") return Load::Kind::Gravity;
   if (kind == "traction") return Load::Kind::Traction;
-  if (kind == "point") return Load::Kind::Point;
-  fail("{}: unknown load kind '{}'", file, kind);
+  return Load::Kind::Point;  // choice() admitted only these three
 }
 
 }  // namespace
 
 ReducedModel read_model(const std::filesystem::path& header) {
-  const ModelReader rd(header);
+  ModelReader rd(header);
   const std::string file = header.string();
   const Json& j = rd.root();
+  constexpr int kMaxInt = std::numeric_limits<int>::max();
   ReducedModel m;
   m.name = rd.get<std::string>(j, "name");
-  m.dim = rd.get<int>(j, "dim");
-  m.r = rd.get<int>(j, "r");
-  if (m.dim != 2 && m.dim != 3) fail("{}: dim = {} (expected 2 or 3)", file, m.dim);
-  if (m.r < 1 || m.r > 1000) fail("{}: r = {} is out of range (1 to 1000)", file, m.r);
+  switch (check_cxx_name(m.name)) {
+    case NameProblem::None:
+      break;
+    case NameProblem::NotIdentifier:
+      fail("{}: name '{}' is not a C++ identifier (letters, digits and _); rename the scene", file,
+           m.name);
+    case NameProblem::Keyword:
+      fail("{}: name '{}' is a C++ keyword; rename the scene", file, m.name);
+    case NameProblem::Reserved:
+      fail(
+          "{}: name '{}' is reserved in C++ (contains __ or starts with _ and a capital); rename "
+          "the scene",
+          file, m.name);
+  }
+  m.dim = rd.get_in<int>(j, "dim", 2, 3);
+  m.r = rd.get_in<int>(j, "r", 1, kMaxReducedSize);
   const int r = m.r, P = m.num_pairs();
   m.provenance.scene = rd.get<std::string>(j, "scene");
   m.mass_identity = rd.get<bool>(j, "mass_identity");
-  const Json& damping = rd.at(j, "damping");
-  m.damping.mass = rd.get<double>(damping, "mass");
-  m.damping.stiffness = rd.get<double>(damping, "stiffness");
-  const Json& in = rd.at(j, "integrator");
-  m.integrator.dt = rd.get<double>(in, "dt");
-  m.integrator.steps = rd.get<int>(in, "steps");
-  m.integrator.beta = rd.get<double>(in, "beta");
-  m.integrator.gamma = rd.get<double>(in, "gamma");
-  m.integrator.newton_iterations = rd.get<int>(in, "newton_iterations");
-  if (!(m.integrator.dt > 0) || m.integrator.newton_iterations < 1)
-    fail("{}: integrator settings out of range (dt = {}, newton_iterations = {})", file,
-         m.integrator.dt, m.integrator.newton_iterations);
-  const Json& cg = rd.at(j, "codegen");
-  m.codegen.scalar = rd.get<std::string>(cg, "scalar");
-  m.codegen.form = rd.get<std::string>(cg, "form");
+  const Json& damping = rd.object(j, "damping");
+  const auto nonneg = [](double v) { return v >= 0; };
+  m.damping.mass = rd.number(damping, "mass", nonneg, " >= 0");
+  m.damping.stiffness = rd.number(damping, "stiffness", nonneg, " >= 0");
+  const Json& in = rd.object(j, "integrator");
+  m.integrator.dt = rd.number(
+      in, "dt", [](double v) { return v > 0; }, " > 0");
+  m.integrator.steps = rd.get_in<int>(in, "steps", 0, kMaxInt);
+  m.integrator.beta = rd.number(
+      in, "beta", [](double v) { return v >= 0 && v <= 0.5; }, " in [0, 0.5]");
+  m.integrator.gamma = rd.number(
+      in, "gamma", [](double v) { return v > 0; }, " > 0");
+  m.integrator.newton_iterations = rd.get_in<int>(in, "newton_iterations", 1, kMaxInt);
+  const Json& cg = rd.object(j, "codegen");
+  m.codegen.scalar = rd.choice(cg, "scalar", {"double", "float"});
+  m.codegen.form = rd.choice(cg, "form", {"auto", "unrolled", "table"});
   m.codegen.embed_mesh = rd.get<bool>(cg, "embed_mesh");
-  const Json& basis = rd.at(j, "basis");
-  m.basis.kind = rd.get<std::string>(basis, "kind");
+  std::vector<std::string> load_arrays;
+  for (const Json& load : rd.array(j, "loads")) {
+    ReducedLoad rl;
+    rl.kind = parse_kind(rd.choice(load, "kind", {"gravity", "traction", "point"}));
+    rl.start = rd.number(load, "start");
+    const Json& end = rd.at(load, "end");
+    const double start = rl.start;
+    rl.end = end.is_null()
+                 ? std::numeric_limits<double>::infinity()
+                 : rd.number(
+                       load, "end", [&](double v) { return v >= start; }, " >= start (or null)");
+    load_arrays.push_back(rd.get<std::string>(load, "array"));
+    m.loads.push_back(std::move(rl));
+  }
+  const Json& basis = rd.object(j, "basis");
+  m.basis.kind = rd.choice(basis, "kind", {"modes", "modal_derivatives", "file"});
   m.basis.linear_modes = rd.get<int>(basis, "linear_modes");
   m.basis.modal_derivatives = rd.get<bool>(basis, "modal_derivatives");
   m.basis.size = rd.get<int>(basis, "size");
   const auto freqs = rd.get<std::vector<double>>(basis, "frequencies_hz");
   m.basis.frequencies_hz =
       Eigen::Map<const Eigen::VectorXd>(freqs.data(), static_cast<long>(freqs.size()));
-  const Json& prov = rd.at(j, "provenance");
+  const Json& mesh = rd.object(j, "mesh");
+  const long nv = rd.get_in<int>(mesh, "num_vertices", 0, kMaxInt);
+  const long ne = rd.get_in<int>(mesh, "num_elements", 0, kMaxInt);
+  const long nf = rd.get_in<int>(mesh, "num_fixed_dofs", 0, kMaxInt);
+  const Json& prov = rd.object(j, "provenance");
+  rd.get<std::string>(prov, "tool");
   m.provenance.tool_version = rd.get<std::string>(prov, "tool_version");
   m.provenance.scene_sha256 = rd.get<std::string>(prov, "scene_sha256");
   m.provenance.mesh_sha256 = rd.get<std::string>(prov, "mesh_sha256");
   m.provenance.mesh_file = rd.get<std::string>(prov, "mesh_file");
 
+  rd.read_payload(header);
   m.K0 = rd.f64("K0", r, r);
   m.C3 = rd.f64("C3", P, r);
   m.C4 = rd.f64("C4", 1, packed_size(P)).transpose();
   if (!m.mass_identity) m.M = rd.f64("M", r, r);
-  const Json& loads = rd.at(j, "loads");
-  if (!loads.is_array())
-    fail("{}: key 'loads' has the wrong type ({}); expected an array", file, loads.type_name());
-  for (const Json& load : loads) {
-    ReducedLoad rl;
-    rl.kind = parse_kind(file, rd.get<std::string>(load, "kind"));
-    rl.start = rd.get<double>(load, "start");
-    const Json& end = rd.at(load, "end");
-    rl.end = end.is_null() ? std::numeric_limits<double>::infinity() : rd.get<double>(load, "end");
-    rl.force = rd.f64(rd.get<std::string>(load, "array"), 1, r).transpose();
-    m.loads.push_back(std::move(rl));
-  }
-  const Json& mesh = rd.at(j, "mesh");
-  const auto count = [&](const char* key) -> long {
-    const int n = rd.get<int>(mesh, key);
-    if (n < 0) fail("{}: key 'mesh.{}' = {} (a count, expected >= 0)", file, key, n);
-    return n;
-  };
-  const long nv = count("num_vertices"), ne = count("num_elements"), nf = count("num_fixed_dofs");
+  for (size_t k = 0; k < m.loads.size(); ++k)
+    m.loads[k].force = rd.f64(load_arrays[k], 1, r).transpose();
   m.U = rd.f64("U", m.dim * nv, r);
   m.rest_positions = rd.f64("rest_positions", nv, m.dim).transpose();
   m.elements = rd.i32("elements", ne, m.dim + 1).transpose();
-  if (m.elements.size() > 0 && (m.elements.minCoeff() < 0 || m.elements.maxCoeff() >= nv))
-    fail("{}: an element refers to a vertex out of range", file);
   const Eigen::MatrixXi fixed = rd.i32("fixed_dofs", 1, nf);
+
+  rd.check_finite();
+  // Relative to the largest entry, written as the renderer writes it so both round alike.
+  const double scale = m.K0.size() > 0 ? m.K0.cwiseAbs().maxCoeff() : 0.0;
+  for (int i = 0; i < r; ++i)
+    for (int k = 0; k < i; ++k)
+      if (std::abs(m.K0(i, k) - m.K0(k, i)) > 1e-10 * scale)
+        fail("{}: K0 is not symmetric at ({}, {}): {} vs {}; re-run stvkc precompute", file, i, k,
+             m.K0(i, k), m.K0(k, i));
+  if (m.elements.size() > 0 && (m.elements.minCoeff() < 0 || m.elements.maxCoeff() >= nv))
+    fail("{}: an element refers to a vertex out of range (0 to {})", file, nv - 1);
   m.fixed_dofs.assign(fixed.data(), fixed.data() + fixed.size());
   for (size_t k = 0; k < m.fixed_dofs.size(); ++k)
     if (m.fixed_dofs[k] < 0 || m.fixed_dofs[k] >= m.dim * nv ||

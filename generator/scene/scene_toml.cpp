@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/cxx_name.hpp"
 #include "common/error.hpp"
 #include "scene/toml_text_check.hpp"
 
@@ -119,52 +120,6 @@ std::optional<std::string_view> suggestion(std::string_view key, const Keys& all
     }
   }
   return best;
-}
-
-bool is_identifier(std::string_view s) {
-  auto alpha = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; };
-  auto digit = [](char c) { return c >= '0' && c <= '9'; };
-  if (s.empty() || !alpha(s.front())) return false;
-  return std::all_of(s.begin(), s.end(), [&](char c) { return alpha(c) || digit(c); });
-}
-
-// C++20 keywords and alternative tokens (they cannot name anything).
-bool is_cpp_keyword(std::string_view s) {
-  static constexpr std::string_view kKeywords[] = {
-      "alignas",       "alignof",     "and",
-      "and_eq",        "asm",         "auto",
-      "bitand",        "bitor",       "bool",
-      "break",         "case",        "catch",
-      "char",          "char8_t",     "char16_t",
-      "char32_t",      "class",       "compl",
-      "concept",       "const",       "consteval",
-      "constexpr",     "constinit",   "const_cast",
-      "continue",      "co_await",    "co_return",
-      "co_yield",      "decltype",    "default",
-      "delete",        "do",          "double",
-      "dynamic_cast",  "else",        "enum",
-      "explicit",      "export",      "extern",
-      "false",         "float",       "for",
-      "friend",        "goto",        "if",
-      "inline",        "int",         "long",
-      "mutable",       "namespace",   "new",
-      "noexcept",      "not",         "not_eq",
-      "nullptr",       "operator",    "or",
-      "or_eq",         "private",     "protected",
-      "public",        "register",    "reinterpret_cast",
-      "requires",      "return",      "short",
-      "signed",        "sizeof",      "static",
-      "static_assert", "static_cast", "struct",
-      "switch",        "template",    "this",
-      "thread_local",  "throw",       "true",
-      "try",           "typedef",     "typeid",
-      "typename",      "union",       "unsigned",
-      "using",         "virtual",     "void",
-      "volatile",      "wchar_t",     "while",
-      "xor",           "xor_eq",      "final",
-      "override",      "import",      "module",
-      "atomic_cancel"};
-  return std::find(std::begin(kKeywords), std::end(kKeywords), s) != std::end(kKeywords);
 }
 
 // Reads one parsed scene table. Every accessor checks the type and names file, line and key path.
@@ -374,14 +329,12 @@ class Reader {
 
 std::string Reader::read_name(const toml::table& root) const {
   auto name = require(string(root, "", "name"), root, "", "name", "name = \"cantilever\"");
-  check(name, is_identifier(name.value),
+  const NameProblem problem = check_cxx_name(name.value);
+  check(name, problem != NameProblem::NotIdentifier,
         "must be a C++ identifier (letters, digits and _, not starting with a digit); it names "
         "the generated model");
-  check(name, !is_cpp_keyword(name.value), "is a C++ keyword; choose another name");
-  check(name,
-        name.value.find("__") == std::string::npos &&
-            !(name.value.size() >= 2 && name.value[0] == '_' && name.value[1] >= 'A' &&
-              name.value[1] <= 'Z'),
+  check(name, problem != NameProblem::Keyword, "is a C++ keyword; choose another name");
+  check(name, problem != NameProblem::Reserved,
         "is reserved in C++ (contains __ or starts with _ and a capital); choose another name");
   return name.value;
 }

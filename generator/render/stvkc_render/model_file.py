@@ -14,16 +14,31 @@ from dataclasses import dataclass, field
 FORMAT = "stvkc-model"
 FORMAT_VERSION = 1
 ALIGN = 64
+MAX_R = 1000  # as the C++ reader: C4 alone holds ~1.3e11 numbers at r = 1000
+INT32 = (-2**31, 2**31 - 1)  # the integer keys the C++ reader stores as int
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
-_CXX_KEYWORDS = frozenset("""
-alignas alignof and and_eq asm auto bitand bitor bool break case catch char char8_t char16_t
-char32_t class compl concept const consteval constexpr constinit const_cast continue co_await
-co_return co_yield decltype default delete do double dynamic_cast else enum explicit export extern
-false float for friend goto if inline int long mutable namespace new noexcept not not_eq nullptr
-operator or or_eq private protected public register reinterpret_cast requires return short signed
-sizeof static static_assert static_cast struct switch template this thread_local throw true try
-typedef typeid typename union unsigned using virtual void volatile wchar_t while xor xor_eq
-""".split())
+
+
+def _keyword_file():
+    """cxx_keywords.inc: a copy beside this file in an install, else generator/common/ of the
+    source tree (this file is generator/render/stvkc_render/model_file.py)."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    for candidate in (os.path.join(here, "cxx_keywords.inc"),
+                      os.path.join(here, "..", "..", "common", "cxx_keywords.inc")):
+        if os.path.isfile(candidate):
+            return os.path.normpath(candidate)
+    raise SystemExit(f"stvkc_render: error: cxx_keywords.inc is neither in {here} nor in the "
+                     f"source tree's generator/common; reinstall stvkc")
+
+
+def _read_keywords(path):
+    """The quoted words of cxx_keywords.inc (one string literal a line; comments skipped)."""
+    with open(path, encoding="utf-8") as f:
+        return frozenset(line.split('"')[1] for line in f if line.lstrip().startswith('"'))
+
+
+# ONE list with the C++ readers (generator/common/cxx_name.hpp includes the same file).
+CXX_KEYWORDS = _read_keywords(_keyword_file())
 
 
 class ModelFileError(Exception):
@@ -74,18 +89,37 @@ class Model:
         return self.r * (self.r + 1) // 2
 
 
+def name_problem(name):
+    """None for a usable model name, else what is wrong with it: the rule of
+    generator/common/cxx_name.hpp (the scene reader and the C++ model reader apply it too)."""
+    if not isinstance(name, str) or not _IDENT.match(name):
+        return "is not a C++ identifier (letters, digits and _, not starting with a digit)"
+    if name in CXX_KEYWORDS:
+        return "is a C++ keyword"
+    if "__" in name or re.match(r"_[A-Z]", name):
+        return "is reserved in C++ (contains __ or starts with _ and a capital)"
+    return None
+
+
 def is_identifier(name):
-    return (isinstance(name, str) and bool(_IDENT.match(name)) and name not in _CXX_KEYWORDS
-            and "__" not in name and not re.match(r"_[A-Z]", name))
+    return name_problem(name) is None
 
 
 def _fail(path, what):
     raise ModelFileError(f"{path}: {what}")
 
 
+def _type_name(value):
+    return {bool: "a boolean", int: "an integer", float: "a number", str: "a string",
+            list: "an array", dict: "an object", type(None): "null"}.get(type(value), "?")
+
+
 def _get(path, obj, key, types, where=""):
     full = where + key
-    if not isinstance(obj, dict) or key not in obj:
+    if not isinstance(obj, dict):
+        _fail(path, f"key '{where.rstrip('.')}' is {_type_name(obj)}, expected an object with "
+                    f"'{key}'; regenerate the model with `stvkc precompute`")
+    if key not in obj:
         _fail(path, f"missing key '{full}'; regenerate the model with `stvkc precompute`")
     value = obj[key]
     # bool is an int in Python: never accept it where a number is expected, or the reverse.
@@ -96,6 +130,15 @@ def _get(path, obj, key, types, where=""):
     return value
 
 
+def _int(path, obj, key, where="", lo=INT32[0], hi=INT32[1], expected=""):
+    """An integer key; the C++ reader stores these as int unless a wider range is given."""
+    value = _get(path, obj, key, (int,), where)
+    if not lo <= value <= hi:
+        _fail(path, f"key '{where}{key}' is {value}, expected an integer from {lo} to "
+                    f"{hi}{expected}")
+    return value
+
+
 def _number(path, obj, key, where="", check=None, expected=""):
     value = _get(path, obj, key, (int, float), where)
     if not math.isfinite(value) or (check and not check(value)):
@@ -103,39 +146,97 @@ def _number(path, obj, key, where="", check=None, expected=""):
     return float(value)
 
 
-def load(path):
-    """Reads and checks NAME.json and the payload it names. Raises ModelFileError."""
+def _choice(path, obj, key, allowed, where=""):
+    value = _get(path, obj, key, (str,), where)
+    if value not in allowed:
+        _fail(path, f"key '{where}{key}' is '{value}', expected one of {', '.join(allowed)}")
+    return value
+
+
+def _reject_constant(name):
+    raise ValueError(f"{name} is not JSON")
+
+
+def _json_float(text):
+    value = float(text)
+    if not math.isfinite(value):
+        raise ValueError(f"the number {text} is too large for a double")
+    return value
+
+
+def _json_int(text):
+    # As nlohmann::json (the C++ reader): an integer beyond 64 bits is read as a double.
+    value = int(text)
+    return value if -2**63 <= value <= 2**64 - 1 else _json_float(text)
+
+
+def _check_strings(path, node):
+    """Strings must be valid Unicode: Python takes an unpaired \\ud800 escape, nlohmann does not."""
+    stack = [node]
+    while stack:
+        x = stack.pop()
+        items = list(x.items()) if isinstance(x, dict) else x if isinstance(x, list) else [x]
+        for item in items:
+            for s in item if isinstance(item, tuple) else (item,):
+                if isinstance(s, str):
+                    try:
+                        s.encode("utf-8")
+                    except UnicodeEncodeError:
+                        _fail(path, "not a valid model header (a string with an unpaired "
+                                    "surrogate escape); regenerate the model")
+                elif isinstance(s, (dict, list)):
+                    stack.append(s)
+
+
+def _parse_header(path):
     try:
         with open(path, "rb") as f:
-            text = f.read().decode("utf-8")
+            raw = f.read()
     except FileNotFoundError:
         _fail(path, "no such file; run `stvkc precompute SCENE -o NAME.json` first")
     except OSError as e:
         _fail(path, f"cannot read: {e.strerror}")
+    try:
+        text = raw.decode("utf-8-sig")  # a BOM is skipped, as nlohmann::json does
     except UnicodeDecodeError as e:
         _fail(path, f"not UTF-8 at byte {e.start}; is this the .bin payload instead of the .json?")
     try:
-        h = json.loads(text)
+        h = json.loads(text, parse_constant=_reject_constant, parse_float=_json_float,
+                       parse_int=_json_int)
     except json.JSONDecodeError as e:
         _fail(f"{path}:{e.lineno}:{e.colno}", f"not valid JSON ({e.msg})")
+    except (ValueError, RecursionError) as e:
+        _fail(path, f"not a valid model header ({e}); regenerate the model")
+    _check_strings(path, h)
+    return h
+
+
+def load(path):
+    """Reads and checks NAME.json and the payload it names. Raises ModelFileError.
+
+    The checks, in order, are those of docs/model_format.md ("What both readers check"); the C++
+    reader (generator/model/model_file.cpp) applies the same ones, and tests/model_contract feeds
+    both the same corrupted files."""
+    h = _parse_header(path)
     if not isinstance(h, dict) or h.get("format") != FORMAT:
         _fail(path, f"not an stvkc model file (expected \"format\": \"{FORMAT}\")")
     version = h.get("format_version")
-    if version != FORMAT_VERSION:
+    if type(version) is not int or version != FORMAT_VERSION:
         _fail(path, f"format_version {json.dumps(version)} is not supported: this renderer reads "
                     f"format_version {FORMAT_VERSION}; regenerate the model with the matching "
                     f"`stvkc precompute` or use the matching renderer")
 
     name = _get(path, h, "name", (str,))
-    if not is_identifier(name):
-        _fail(path, f"name '{name}' is not a usable C++ identifier (letters, digits, _, no "
-                    f"keyword, no __); rename the scene")
-    dim = _get(path, h, "dim", (int,))
+    problem = name_problem(name)
+    if problem:
+        _fail(path, f"name '{name}' {problem}, so it is not a usable C++ identifier; rename "
+                    f"the scene")
+    dim = _int(path, h, "dim")
     if dim not in (2, 3):
         _fail(path, f"dim is {dim}, expected 2 or 3")
-    r = _get(path, h, "r", (int,))
-    if r < 1:
-        _fail(path, f"r is {r}, expected at least 1")
+    r = _int(path, h, "r")
+    if not 1 <= r <= MAX_R:
+        _fail(path, f"r is {r}, out of range (1 to {MAX_R})")
     scene = _get(path, h, "scene", (str,))
     mass_identity = _get(path, h, "mass_identity", (bool,))
     damping = _get(path, h, "damping", (dict,))
@@ -144,73 +245,87 @@ def load(path):
     damping_stiffness = _number(path, damping, "stiffness", "damping.", *nonneg)
     integ = _get(path, h, "integrator", (dict,))
     dt = _number(path, integ, "dt", "integrator.", lambda v: v > 0, " > 0")
-    steps = _get(path, integ, "steps", (int,), "integrator.")
+    steps = _int(path, integ, "steps", "integrator.", lo=0)
     beta = _number(path, integ, "beta", "integrator.", lambda v: 0 <= v <= 0.5, " in [0, 0.5]")
     gamma = _number(path, integ, "gamma", "integrator.", lambda v: v > 0, " > 0")
-    newton = _get(path, integ, "newton_iterations", (int,), "integrator.")
-    if newton < 1:
-        _fail(path, f"integrator.newton_iterations is {newton}, expected at least 1")
+    newton = _int(path, integ, "newton_iterations", "integrator.", lo=1)
     codegen = _get(path, h, "codegen", (dict,))
-    scalar = _get(path, codegen, "scalar", (str,), "codegen.")
-    if scalar not in ("double", "float"):
-        _fail(path, f"codegen.scalar is '{scalar}', expected \"double\" or \"float\"")
-    form = _get(path, codegen, "form", (str,), "codegen.")
-    if form not in ("auto", "unrolled", "table"):
-        _fail(path, f"codegen.form is '{form}', expected \"auto\", \"unrolled\" or \"table\"")
+    scalar = _choice(path, codegen, "scalar", ("double", "float"), "codegen.")
+    form = _choice(path, codegen, "form", ("auto", "unrolled", "table"), "codegen.")
     embed_mesh = _get(path, codegen, "embed_mesh", (bool,), "codegen.")
-    basis = _get(path, h, "basis", (dict,))
-    mesh = _get(path, h, "mesh", (dict,))
-    num_vertices = _get(path, mesh, "num_vertices", (int,), "mesh.")
-    num_elements = _get(path, mesh, "num_elements", (int,), "mesh.")
-    num_fixed = _get(path, mesh, "num_fixed_dofs", (int,), "mesh.")
-    provenance = _get(path, h, "provenance", (dict,))
     loads_meta = _get(path, h, "loads", (list,))
+    load_heads = []
+    for k, ld in enumerate(loads_meta):
+        where = f"loads[{k}]."
+        kind = _choice(path, ld, "kind", ("gravity", "traction", "point"), where)
+        start = _number(path, ld, "start", where)
+        end = _get(path, ld, "end", (int, float, type(None)), where)
+        if end is not None and (not math.isfinite(end) or end < start):
+            _fail(path, f"{where}end is {end!r}, expected null or a number >= start ({start!r})")
+        load_heads.append((kind, start, None if end is None else float(end),
+                           _get(path, ld, "array", (str,), where)))
+    basis = _get(path, h, "basis", (dict,))
+    _choice(path, basis, "kind", ("modes", "modal_derivatives", "file"), "basis.")
+    _int(path, basis, "linear_modes", "basis.")
+    _get(path, basis, "modal_derivatives", (bool,), "basis.")
+    _int(path, basis, "size", "basis.")
+    for k, f in enumerate(_get(path, basis, "frequencies_hz", (list,), "basis.")):
+        if isinstance(f, bool) or not isinstance(f, (int, float)):
+            _fail(path, f"key 'basis.frequencies_hz[{k}]' is {json.dumps(f)}, expected a number")
+    mesh = _get(path, h, "mesh", (dict,))
+    num_vertices = _int(path, mesh, "num_vertices", "mesh.", lo=0)
+    num_elements = _int(path, mesh, "num_elements", "mesh.", lo=0)
+    num_fixed = _int(path, mesh, "num_fixed_dofs", "mesh.", lo=0)
+    provenance = _get(path, h, "provenance", (dict,))
+    for key in ("tool", "tool_version", "scene_sha256", "mesh_sha256", "mesh_file"):
+        _get(path, provenance, key, (str,), "provenance.")
 
     arrays = _read_payload(path, h)
     P = r * (r + 1) // 2
     n = dim * num_vertices
 
-    def array(key, dtype, shape, required=True):
+    def array(key, dtype, shape):
         if key not in arrays:
-            if required:
-                _fail(path, f"payload has no array '{key}' (expected {dtype} {shape[0]} x "
-                            f"{shape[1]}); regenerate the model")
-            return None
+            _fail(path, f"payload has no array '{key}' (expected {dtype} {shape[0]} x "
+                        f"{shape[1]}); regenerate the model")
         a_dtype, a_shape, values = arrays[key]
         if a_dtype != dtype or a_shape != shape:
             _fail(path, f"array '{key}' is {a_dtype} {a_shape[0]} x {a_shape[1]}, expected "
                         f"{dtype} {shape[0]} x {shape[1]} for r = {r}")
-        if dtype == "f64":
-            for idx, v in enumerate(values):
-                if not math.isfinite(v):
-                    _fail(path, f"array '{key}' entry {idx} is {v!r}; the precompute diverged, "
-                                f"check the scene's material and basis")
         return values
 
     K0 = array("K0", "f64", [r, r])
+    C3 = array("C3", "f64", [P, r])
+    C4 = array("C4", "f64", [1, P * (P + 1) // 2])
+    M = None if mass_identity else array("M", "f64", [r, r])
+    loads = [Load(kind, start, end, array(arr, "f64", [1, r]))
+             for kind, start, end, arr in load_heads]
+    U = array("U", "f64", [n, r])
+    rest_positions = array("rest_positions", "f64", [num_vertices, dim])
+    elements = array("elements", "i32", [num_elements, dim + 1])
+    fixed = array("fixed_dofs", "i32", [1, num_fixed])
+
+    for key in sorted(arrays):
+        dtype, _, values = arrays[key]
+        if dtype == "f64" and not all(map(math.isfinite, values)):
+            idx = next(i for i, v in enumerate(values) if not math.isfinite(v))
+            _fail(path, f"array '{key}' entry {idx} is {values[idx]!r}; the precompute diverged, "
+                        f"check the scene's material and basis")
+    # The same expression as the C++ reader, so both round alike at the boundary.
     scale = max((abs(v) for v in K0), default=0.0)
     for i in range(r):
         for j in range(i):
             if abs(K0[i * r + j] - K0[j * r + i]) > 1e-10 * scale:
                 _fail(path, f"K0 is not symmetric at ({i}, {j}): {K0[i * r + j]!r} vs "
-                            f"{K0[j * r + i]!r}")
-    C3 = array("C3", "f64", [P, r])
-    C4 = array("C4", "f64", [1, P * (P + 1) // 2])
-    M = None if mass_identity else array("M", "f64", [r, r])
-
-    loads = []
-    for k, ld in enumerate(loads_meta):
-        where = f"loads[{k}]."
-        kind = _get(path, ld, "kind", (str,), where)
-        if kind not in ("gravity", "traction", "point"):
-            _fail(path, f"{where}kind is '{kind}', expected gravity, traction or point")
-        start = _number(path, ld, "start", where)
-        end = _get(path, ld, "end", (int, float, type(None)), where)
-        if end is not None and (not math.isfinite(end) or end < start):
-            _fail(path, f"{where}end is {end!r}, expected null or a number >= start ({start!r})")
-        arr = _get(path, ld, "array", (str,), where)
-        loads.append(Load(kind, start, None if end is None else float(end),
-                          array(arr, "f64", [1, r])))
+                            f"{K0[j * r + i]!r}; regenerate the model")
+    for idx, v in enumerate(elements):
+        if not 0 <= v < num_vertices:
+            _fail(path, f"array 'elements' entry {idx} is vertex {v}, expected 0 .. "
+                        f"{num_vertices - 1}")
+    for k, v in enumerate(fixed):
+        if not 0 <= v < n or (k > 0 and v <= fixed[k - 1]):
+            _fail(path, f"array 'fixed_dofs' has DOF {v} at {k}, out of range (0 to {n - 1}) or "
+                        f"not ascending")
 
     model = Model(path=path, name=name, dim=dim, r=r, scene=scene, mass_identity=mass_identity,
                   damping_mass=damping_mass, damping_stiffness=damping_stiffness, dt=dt,
@@ -219,59 +334,68 @@ def load(path):
                   C3=C3, C4=C4, M=M, loads=loads, num_vertices=num_vertices,
                   num_elements=num_elements)
     if embed_mesh:
-        model.U = array("U", "f64", [n, r])
-        model.rest_positions = array("rest_positions", "f64", [num_vertices, dim])
-        model.elements = array("elements", "i32", [num_elements, dim + 1])
-        for idx, v in enumerate(model.elements):
-            if not 0 <= v < num_vertices:
-                _fail(path, f"array 'elements' entry {idx} is vertex {v}, expected 0 .. "
-                            f"{num_vertices - 1}")
-    del num_fixed
+        model.U, model.rest_positions, model.elements = U, rest_positions, elements
     return model
 
 
+def plain_file_name(file):
+    """Whether payload.file names a file beside the header (both readers refuse anything else)."""
+    return file not in ("", ".", "..") and "/" not in file and "\0" not in file
+
+
 def _read_payload(path, h):
-    """Checks size and SHA-256 of the payload and decodes its arrays: name -> (dtype, shape, list)."""
+    """Checks size and SHA-256 of the payload and its directory (every array inside the payload,
+    aligned, not overlapping another) and decodes the arrays: name -> (dtype, shape, list)."""
     payload = _get(path, h, "payload", (dict,))
     file = _get(path, payload, "file", (str,), "payload.")
-    if os.path.isabs(file) or os.path.basename(file) != file:
+    if not plain_file_name(file):
         _fail(path, f"payload.file '{file}' must be a file name beside the header")
     bin_path = os.path.join(os.path.dirname(path), file)
-    size = _get(path, payload, "bytes", (int,), "payload.")
+    size = _int(path, payload, "bytes", "payload.", lo=0, hi=2**64 - 1)
     digest = _get(path, payload, "sha256", (str,), "payload.")
     directory = _get(path, payload, "arrays", (dict,), "payload.")
     try:
         with open(bin_path, "rb") as f:
             data = f.read()
-    except FileNotFoundError:
+    except OSError:
         _fail(path, f"its payload {bin_path} is missing; keep NAME.json and NAME.bin together")
     if len(data) != size:
         _fail(bin_path, f"payload is {len(data)} bytes, the header {path} says {size}; the "
                         f"payload is truncated or from another run: rerun `stvkc precompute`")
     actual = hashlib.sha256(data).hexdigest()
-    if actual != digest.lower():
+    if actual != digest:
         _fail(bin_path, f"payload SHA-256 is {actual}, the header {path} says {digest}; the "
                         f"payload was edited or is from another run: rerun `stvkc precompute`")
-    arrays = {}
+    extents = []
     for key in sorted(directory):
         meta = directory[key]
         where = f"payload.arrays.{key}."
-        offset = _get(path, meta, "offset", (int,), where)
-        dtype = _get(path, meta, "dtype", (str,), where)
+        if not isinstance(meta, dict):
+            _fail(path, f"array '{key}' is {_type_name(meta)}, not an object with offset, dtype "
+                        f"and shape")
+        offset = _int(path, meta, "offset", where, lo=0, hi=2**64 - 1)
+        dtype = _choice(path, meta, "dtype", ("f64", "i32"), where)
         shape = _get(path, meta, "shape", (list,), where)
-        if dtype not in ("f64", "i32"):
-            _fail(path, f"{where}dtype is '{dtype}', expected f64 or i32")
-        if (len(shape) != 2 or not all(isinstance(s, int) and not isinstance(s, bool) and s >= 0
-                                       for s in shape)):
+        if (len(shape) != 2 or not all(type(s) is int and 0 <= s < 2**63 for s in shape)):
             _fail(path, f"{where}shape is {json.dumps(shape)}, expected [rows, cols]")
-        if offset < 0 or offset % ALIGN:
+        if offset % ALIGN:
             _fail(path, f"{where}offset {offset} is not a multiple of {ALIGN}")
         width = 8 if dtype == "f64" else 4
         count = shape[0] * shape[1]
         if offset + count * width > len(data):
             _fail(path, f"array '{key}' ({count} x {width} bytes at {offset}) runs past the end "
                         f"of the {len(data)}-byte payload")
-        fmt = "<" + str(count) + ("d" if dtype == "f64" else "i")  # little-endian on any host
-        values = list(struct.unpack_from(fmt, data, offset))
-        arrays[key] = (dtype, shape, values)
+        if count:
+            extents.append((offset, offset + count * width, key))
+    extents.sort()
+    for (_, end, a), (start, _, b) in zip(extents, extents[1:]):
+        if start < end:
+            _fail(path, f"arrays '{a}' and '{b}' overlap in the payload; regenerate the model")
+    arrays = {}
+    for key in sorted(directory):
+        meta = directory[key]
+        count = meta["shape"][0] * meta["shape"][1]
+        fmt = "<" + str(count) + ("d" if meta["dtype"] == "f64" else "i")  # little-endian on any host
+        arrays[key] = (meta["dtype"], meta["shape"], list(struct.unpack_from(fmt, data,
+                                                                             meta["offset"])))
     return arrays
