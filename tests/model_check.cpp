@@ -2,15 +2,27 @@
 // and reports the verdict, for tests/model_contract/check_contract.py, which feeds the same files
 // to the renderer's reader and requires the same verdict. Exit 0: accepted; 1: refused (the
 // message on stderr); 3: anything else escaped the reader, which is a bug in it.
+// model_check --scene-defaults: prints, as JSON, the defaults of a scene that sets nothing, which
+// the same script compares with the ones the renderer's plan assumes.
 #include <fmt/format.h>
 
 #include <cstdio>
 #include <exception>
+#include <string_view>
 
 #include "common/error.hpp"
 #include "model/model_file.hpp"
+#include "scene/scene.hpp"
 
 int main(int argc, char** argv) {
+  if (argc == 2 && std::string_view(argv[1]) == "--scene-defaults") {
+    const stvkc::Scene s;
+    fmt::print(
+        "{{\"basis.size\": {}, \"codegen.scalar\": \"{}\", \"codegen.form\": \"{}\", "
+        "\"codegen.embed_mesh\": {}}}\n",
+        s.basis.size, s.codegen.scalar, s.codegen.form, s.codegen.embed_mesh);
+    return 0;
+  }
   if (argc != 2) {
     fmt::print(stderr, "usage: model_check MODEL.json\n");
     return 2;

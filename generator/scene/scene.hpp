@@ -5,9 +5,17 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace stvkc {
+
+// Defaults the renderer's build-time plan reads too (scene_defaults.inc says why).
+namespace scene_defaults {
+#define STVKC_SCENE_DEFAULT(type, name, value) inline constexpr type name = value;
+#include "scene/scene_defaults.inc"
+#undef STVKC_SCENE_DEFAULT
+}  // namespace scene_defaults
 
 // Axis-aligned selection box; unset bounds are open. Inclusive, with a tolerance relative to the
 // mesh size (see select_vertices).
@@ -66,15 +74,15 @@ struct Integrator {
 struct BasisSpec {
   int linear_modes = 10;
   bool modal_derivatives = true;
-  int size = 20;
+  int size = scene_defaults::basis_size;
   std::optional<std::filesystem::path> file;  // user basis, resolved against the scene folder
   bool orthonormalize = true;
 };
 
 struct Codegen {
-  std::string scalar = "double";  // "double" or "float"
-  std::string form = "auto";      // "auto", "unrolled" or "table"
-  bool embed_mesh = false;
+  std::string scalar{scene_defaults::codegen_scalar};  // "double" or "float"
+  std::string form{scene_defaults::codegen_form};      // "auto", "unrolled" or "table"
+  bool embed_mesh = scene_defaults::codegen_embed_mesh;
 };
 
 struct Scene {

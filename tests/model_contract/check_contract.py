@@ -10,6 +10,9 @@ one through the model_check program (exit 0 accepted, 1 refused), the Python one
 (stvkc_render.model_file.load). Every corrupted file must be refused by both, every valid one
 accepted by both; a reader that crashes (another exit status, another exception) fails the test.
 Messages may differ. On a failure it prints the case, both verdicts and both messages.
+
+It also compares the scene defaults the renderer's build-time plan assumes (basis.size,
+codegen.form, ...) with those of the C++ scene structs.
 """
 import argparse
 import copy
@@ -26,12 +29,12 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "generator", "render"))
 
-from stvkc_render import model_file  # noqa: E402
+from stvkc_render import cli, model_file  # noqa: E402
 
 ACCEPT, REFUSE = "accept", "refuse"
 
 
-# ---- the valid models the corruptions start from -------------------------------------------------
+# ---- the valid models the corruptions start from ------------------------------------------------
 
 def base_models():
     """(label, header dict, payload bytes): the committed cantilever model and the fuzz seeds."""
@@ -76,7 +79,7 @@ def reseal(h, payload):
     h["payload"]["sha256"] = hashlib.sha256(payload).hexdigest()
 
 
-# ---- edits ----------------------------------------------------------------------------------------
+# ---- edits ---------------------------------------------------------------------------------------
 # Each edit takes (header, payload) copies and returns (header or raw header bytes, payload), or
 # None when it does not apply to that model (no loads, mass identity, ...).
 
@@ -457,7 +460,7 @@ def cases():
     return c
 
 
-# ---- running both readers -------------------------------------------------------------------------
+# ---- running both readers ------------------------------------------------------------------------
 
 def write_case(folder, header, payload):
     """folder/m.json and the payload it names (or, for a header that is not a dict, m.bin)."""
@@ -503,6 +506,26 @@ def cxx_verdict(reader, path):
     return (ACCEPT if p.returncode == 0 else REFUSE), p.stderr.strip()
 
 
+def check_scene_defaults(reader):
+    """The scene defaults the renderer's plan assumes are the C++ ones: both come from
+    generator/scene/scene_defaults.inc, and this catches a struct in scene.hpp that stops
+    starting from it (model_check --scene-defaults prints a default-constructed Scene)."""
+    p = subprocess.run([reader, "--scene-defaults"], capture_output=True, text=True, timeout=60)
+    if p.returncode != 0:
+        print(f"FAIL: {reader} --scene-defaults: exit {p.returncode}: {p.stderr.strip()}")
+        return False
+    cxx = json.loads(p.stdout)
+    python = cli.SCENE_DEFAULTS
+    differ = {k: (python.get(k), cxx.get(k)) for k in sorted(set(cxx) | set(python))
+              if python.get(k) != cxx.get(k)}
+    for key, (py, cx) in differ.items():
+        print(f"FAIL: scene default {key}: the renderer's plan assumes {json.dumps(py)}, the C++ "
+              f"scene reader {json.dumps(cx)}; both should come from scene_defaults.inc")
+    if not differ:
+        print(f"scene defaults agree: {json.dumps(cxx, sort_keys=True)}")
+    return not differ
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cxx-reader", required=True, help="the model_check program")
@@ -511,6 +534,8 @@ def main(argv=None):
     args = ap.parse_args(argv)
     work = args.keep or tempfile.mkdtemp(prefix="stvkc_model_contract_")
     failures, ran, checks = [], 0, set()
+    if not check_scene_defaults(args.cxx_reader):
+        failures.append("scene defaults")
     all_cases = cases()
     for base_label, base_header, base_payload in base_models():
         for n, (check, label, edit, expected) in enumerate(all_cases):

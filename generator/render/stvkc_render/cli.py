@@ -10,7 +10,9 @@ Form and scalar default to the model's codegen settings. The output depends only
 file, the options and the templates: same input, same bytes.
 """
 import argparse
+import json
 import os
+import re
 import sys
 import tomllib
 
@@ -25,6 +27,37 @@ def default_templates_dir():
     if os.path.isfile(os.path.join(installed, "model.hpp.j2")):
         return installed
     return os.path.normpath(os.path.join(here, "..", "..", "..", "templates"))
+
+
+def _scene_defaults_file():
+    """scene_defaults.inc: a copy beside this file in an install, else generator/scene/ of the
+    source tree."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    for candidate in (os.path.join(here, "scene_defaults.inc"),
+                      os.path.join(here, "..", "..", "scene", "scene_defaults.inc")):
+        if os.path.isfile(candidate):
+            return os.path.normpath(candidate)
+    raise SystemExit(f"stvkc_render: error: scene_defaults.inc is neither in {here} nor in the "
+                     f"source tree's generator/scene; reinstall stvkc")
+
+
+def read_scene_defaults(path):
+    """{"basis.size": 20, "codegen.form": "auto", ...} from the STVKC_SCENE_DEFAULT lines that
+    generator/scene/scene.hpp expands, so the plan never restates a C++ default."""
+    defaults = {}
+    line_re = re.compile(r"STVKC_SCENE_DEFAULT\(\s*[\w:]+\s*,\s*([a-z]+)_(\w+)\s*,\s*(.+?)\s*\)$")
+    with open(path, encoding="utf-8") as f:
+        for line in f:
+            m = line_re.match(line.strip())
+            if m:
+                table, key, text = m.groups()
+                # C++ literals of the kinds the file allows: true/false, an integer, a string.
+                value = {"true": True, "false": False}.get(text)
+                defaults[f"{table}.{key}"] = json.loads(text) if value is None else value
+    return defaults
+
+
+SCENE_DEFAULTS = read_scene_defaults(_scene_defaults_file())
 
 
 def render(model, form="auto", scalar="double", name=None, templates_dir=None):
@@ -83,14 +116,15 @@ def plan(path, form_requested, size=None):
     basis_file = scene.get("basis", {}).get("file")
     if isinstance(basis_file, str):
         deps.append(os.path.normpath(os.path.join(folder, basis_file)))
-    embed = get("codegen", "embed_mesh", False, (bool,))
-    requested = form_requested or get("codegen", "form", "auto", (str,))
+    embed = get("codegen", "embed_mesh", SCENE_DEFAULTS["codegen.embed_mesh"], (bool,))
+    requested = form_requested or get("codegen", "form", SCENE_DEFAULTS["codegen.form"],
+                                      (str,))
     if requested == "auto" and isinstance(basis_file, str):
         raise model_file.ModelFileError(
             f"{path}: with basis.file the reduced size r is not known before the precompute, "
             f"so form 'auto' cannot be resolved here; set codegen.form or pass FORM "
             f"unrolled|table to stvk_add_model")
-    r = size or get("basis", "size", 20, (int,))
+    r = size or get("basis", "size", SCENE_DEFAULTS["basis.size"], (int,))
     form, _ = forms.choose_form(requested, r)
     emit._import_jinja2()  # fail at configure time, not in the middle of the build
     return {"name": name, "form": form, "depends": deps,
@@ -99,7 +133,6 @@ def plan(path, form_requested, size=None):
 
 def _plan_model(path, form_requested, size):
     """The plan of an existing model file (header only; the payload is checked when rendering)."""
-    import json
     try:
         with open(path, encoding="utf-8") as f:
             h = json.load(f)
@@ -108,10 +141,10 @@ def _plan_model(path, form_requested, size):
     except (OSError, ValueError, KeyError, TypeError) as e:
         raise model_file.ModelFileError(f"{path}: not a readable model header ({e})") from None
     r = min(size, r) if size else r
-    form, _ = forms.choose_form(form_requested or codegen.get("form", "auto"), r)
+    form, _ = forms.choose_form(form_requested or codegen["form"], r)
     emit._import_jinja2()
     return {"name": name, "form": form, "depends": [os.path.abspath(payload)],
-            "outputs": forms.output_files(name, form, bool(codegen.get("embed_mesh", False)))}
+            "outputs": forms.output_files(name, form, bool(codegen["embed_mesh"]))}
 
 
 def main(argv=None):

@@ -395,7 +395,8 @@ def _read_payload(path, h):
     for key in sorted(directory):
         meta = directory[key]
         count = meta["shape"][0] * meta["shape"][1]
-        fmt = "<" + str(count) + ("d" if meta["dtype"] == "f64" else "i")  # little-endian on any host
+        # "<": little-endian on any host, as the payload is written.
+        fmt = "<" + str(count) + ("d" if meta["dtype"] == "f64" else "i")
         arrays[key] = (meta["dtype"], meta["shape"], list(struct.unpack_from(fmt, data,
                                                                              meta["offset"])))
     return arrays
