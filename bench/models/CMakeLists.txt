@@ -5,8 +5,8 @@
 #             AVX2, the model alone: r = 20, 48,510 terms, 38 s and 0.7 GB; r = 30, 230,640 terms,
 #             did not finish in 15 minutes)
 # in double and float. r = 3 … 8 in both forms resolve where the table form overtakes the unrolled
-# one (the `auto` threshold of generator/render/stvkc_render/forms.py), r = 11 and 12 where the table form's C4
-# goes from the full table to its packed triangle (forms.DENSE_C4_MAX_R).
+# one (the `auto` threshold of generator/render/stvkc_render/forms.py), r = 11 and 12 where the
+# table form's C4 goes from the full table to its packed triangle (forms.DENSE_C4_MAX_R).
 # Each model is precomputed from the scene at build time (1 s at r = 10, 9 s at r = 60). Every
 # model gets a registration file (register_model.cpp.in) compiled into bench_runtime, so an
 # unrolled model's header is compiled in a translation unit of its own.

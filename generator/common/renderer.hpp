@@ -1,5 +1,5 @@
 #pragma once
-// The Jinja2 renderer (generator/render/stvkc_render.py) as a function call.
+// The Jinja2 renderer (the generator/render folder, package stvkc_render) as a function call.
 #include <filesystem>
 #include <string>
 
