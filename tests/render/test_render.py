@@ -7,6 +7,7 @@ import os
 import random
 import shutil
 import struct
+import subprocess
 import sys
 import tempfile
 import unittest
@@ -288,6 +289,28 @@ class Rendering(Fixture):
         self.assertEqual(lines["form"], "table")  # basis.size = 20 > 8
         self.assertEqual(lines["outputs"], "cantilever.hpp;cantilever.cpp")
         self.assertTrue(lines["depends"].endswith("beam.msh"))
+
+
+class Package(unittest.TestCase):
+    def test_runs_as_a_folder_and_as_a_module(self):
+        # No sys.path edits in the renderer: the folder's __main__.py and `-m stvkc_render` both
+        # find the package, from any working folder.
+        render = os.path.join(ROOT, "generator", "render")
+        for cmd, env in (([sys.executable, render, "--help"], None),
+                         ([sys.executable, "-m", "stvkc_render", "--help"],
+                          {**os.environ, "PYTHONPATH": render})):
+            p = subprocess.run(cmd, capture_output=True, text=True, env=env,
+                               cwd=tempfile.gettempdir())
+            self.assertEqual(p.returncode, 0, p.stderr)
+            self.assertIn("usage: stvkc_render", p.stdout)
+
+    def test_shared_data_files(self):
+        # The keyword list and the scene defaults come from the files the C++ side includes.
+        self.assertIn("final", model_file.CXX_KEYWORDS)  # once only in the scene reader's list
+        self.assertFalse(model_file.is_identifier("co_await"))
+        self.assertEqual(cli.SCENE_DEFAULTS["basis.size"], 20)
+        self.assertEqual(set(cli.SCENE_DEFAULTS), {"basis.size", "codegen.scalar", "codegen.form",
+                                                   "codegen.embed_mesh"})
 
 
 if __name__ == "__main__":
