@@ -333,7 +333,7 @@ def compare(cxx, variants, stdout):
 
 
 def model_scalar(x, scalar):
-    import literals
+    from stvkc_render import literals
     return literals.in_scalar(x, scalar)
 
 
