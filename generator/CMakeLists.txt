@@ -36,7 +36,7 @@ stvkc_add_stage(common PUBLIC fmt::fmt)
 get_target_property(_eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 list(GET _eigen_include 0 _eigen_include)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/common/tool_paths.cpp PROPERTIES
-  COMPILE_DEFINITIONS "STVKC_PYTHON=\"${Python3_EXECUTABLE}\";STVKC_RENDER_SCRIPT=\"${CMAKE_CURRENT_SOURCE_DIR}/render/stvkc_render.py\";STVKC_RUNTIME_INCLUDE=\"${PROJECT_SOURCE_DIR}/runtime\";STVKC_EIGEN_INCLUDE=\"${_eigen_include}\";STVKC_CXX=\"${CMAKE_CXX_COMPILER}\";STVKC_SOLVER_DRIVER=\"${CMAKE_CURRENT_SOURCE_DIR}/report_driver/solver_driver.cpp\"")
+  COMPILE_DEFINITIONS "STVKC_PYTHON=\"${Python3_EXECUTABLE}\";STVKC_RENDER_SCRIPT=\"${CMAKE_CURRENT_SOURCE_DIR}/render\";STVKC_RUNTIME_INCLUDE=\"${PROJECT_SOURCE_DIR}/runtime\";STVKC_EIGEN_INCLUDE=\"${_eigen_include}\";STVKC_CXX=\"${CMAKE_CXX_COMPILER}\";STVKC_SOLVER_DRIVER=\"${CMAKE_CURRENT_SOURCE_DIR}/report_driver/solver_driver.cpp\"")
 target_compile_definitions(stvkc_common PUBLIC STVKC_VERSION="${PROJECT_VERSION}")
 
 stvkc_add_stage(mesh PUBLIC stvkc_common Eigen3::Eigen)

@@ -4,8 +4,8 @@
 #   unrolled: r = 3, 4, 5, 6, 7, 8, 10, 15, 20 — where it compiles in under 2 minutes (r = 30 did
 #             not finish; the compile times are in docs/performance.md)
 # in double and float. r = 3 … 8 in both forms resolve where the table form overtakes the unrolled
-# one (the `auto` threshold of generator/render/forms.py), r = 11 and 12 where the table form's C4
-# goes from the full table to its packed triangle (forms.DENSE_C4_MAX_R).
+# one (the `auto` threshold of generator/render/stvkc_render/forms.py), r = 11 and 12 where the
+# table form's C4 goes from the full table to its packed triangle (forms.DENSE_C4_MAX_R).
 # Each model is precomputed from the scene at build time (seconds per model). Every
 # model gets a registration file (register_model.cpp.in) compiled into bench_runtime, so an
 # unrolled model's header is compiled in a translation unit of its own.

@@ -10,8 +10,8 @@ Leave-out rules (only what the scene needs is emitted):
 """
 import os
 
-import forms
-import literals
+from . import forms
+from . import literals
 
 TEMPLATE_SOLVER = "solver.hpp.j2"  # <name>.hpp: the model and its stepper, what an app includes
 TEMPLATE_HPP = "model.hpp.j2"  # <name>_model.hpp: the model alone, no Eigen

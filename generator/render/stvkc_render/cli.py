@@ -1,30 +1,68 @@
-#!/usr/bin/env python3
 """stvkc_render: turns an stvkc model file into C++ (a header, and a .cpp for large tables).
 
-    python3 generator/render/stvkc_render.py MODEL.json -o DIR [--form auto|unrolled|table]
-                                             [--scalar double|float] [--name NAME]
-    python3 generator/render/stvkc_render.py --plan SCENE [--form ...]   (for build systems)
+    python3 generator/render MODEL.json -o DIR [--form auto|unrolled|table]
+                             [--scalar double|float] [--name NAME]
+    python3 generator/render --plan SCENE [--form ...]   (for build systems)
+
+(or `python3 -m stvkc_render ...` with generator/render on PYTHONPATH).
 
 Form and scalar default to the model's codegen settings. The output depends only on the model
 file, the options and the templates: same input, same bytes.
 """
 import argparse
+import json
 import os
+import re
 import sys
 import tomllib
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from . import context, emit, forms, literals, model_file
 
-import context  # noqa: E402
-import emit  # noqa: E402
-import forms  # noqa: E402
-import literals  # noqa: E402
-import model_file  # noqa: E402
+
+def default_templates_dir():
+    """share/stvkc/templates of an install (this file is share/stvkc/render/stvkc_render/cli.py),
+    else templates/ of the source tree (generator/render/stvkc_render/cli.py)."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    installed = os.path.normpath(os.path.join(here, "..", "..", "templates"))
+    if os.path.isfile(os.path.join(installed, "model.hpp.j2")):
+        return installed
+    return os.path.normpath(os.path.join(here, "..", "..", "..", "templates"))
+
+
+def _scene_defaults_file():
+    """scene_defaults.inc: a copy beside this file in an install, else generator/scene/ of the
+    source tree."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    for candidate in (os.path.join(here, "scene_defaults.inc"),
+                      os.path.join(here, "..", "..", "scene", "scene_defaults.inc")):
+        if os.path.isfile(candidate):
+            return os.path.normpath(candidate)
+    raise SystemExit(f"stvkc_render: error: scene_defaults.inc is neither in {here} nor in the "
+                     f"source tree's generator/scene; reinstall stvkc")
+
+
+def read_scene_defaults(path):
+    """{"basis.size": 20, "codegen.form": "auto", ...} from the STVKC_SCENE_DEFAULT lines that
+    generator/scene/scene.hpp expands, so the plan never restates a C++ default."""
+    defaults = {}
+    line_re = re.compile(r"STVKC_SCENE_DEFAULT\(\s*[\w:]+\s*,\s*([a-z]+)_(\w+)\s*,\s*(.+?)\s*\)$")
+    with open(path, encoding="utf-8") as f:
+        for line in f:
+            m = line_re.match(line.strip())
+            if m:
+                table, key, text = m.groups()
+                # C++ literals of the kinds the file allows: true/false, an integer, a string.
+                value = {"true": True, "false": False}.get(text)
+                defaults[f"{table}.{key}"] = json.loads(text) if value is None else value
+    return defaults
+
+
+SCENE_DEFAULTS = read_scene_defaults(_scene_defaults_file())
 
 
 def render(model, form="auto", scalar="double", name=None, templates_dir=None):
     """{file name: text} for one model."""
-    env = emit.environment(templates_dir or emit.default_templates_dir())
+    env = emit.environment(templates_dir or default_templates_dir())
     ctx = context.build(model, form, scalar, name or model.name)
     files = {}
     for fname in forms.output_files(ctx["name"], ctx["form"], model.embed_mesh):
@@ -77,14 +115,15 @@ def plan(path, form_requested, size=None):
     basis_file = scene.get("basis", {}).get("file")
     if isinstance(basis_file, str):
         deps.append(os.path.normpath(os.path.join(folder, basis_file)))
-    embed = get("codegen", "embed_mesh", False, (bool,))
-    requested = form_requested or get("codegen", "form", "auto", (str,))
+    embed = get("codegen", "embed_mesh", SCENE_DEFAULTS["codegen.embed_mesh"], (bool,))
+    requested = form_requested or get("codegen", "form", SCENE_DEFAULTS["codegen.form"],
+                                      (str,))
     if requested == "auto" and isinstance(basis_file, str):
         raise model_file.ModelFileError(
             f"{path}: with basis.file the reduced size r is not known before the precompute, "
             f"so form 'auto' cannot be resolved here; set codegen.form or pass FORM "
             f"unrolled|table to stvk_add_model")
-    r = size or get("basis", "size", 20, (int,))
+    r = size or get("basis", "size", SCENE_DEFAULTS["basis.size"], (int,))
     form, _ = forms.choose_form(requested, r)
     emit._import_jinja2()  # fail at configure time, not in the middle of the build
     return {"name": name, "form": form, "depends": deps,
@@ -93,7 +132,6 @@ def plan(path, form_requested, size=None):
 
 def _plan_model(path, form_requested, size):
     """The plan of an existing model file (header only; the payload is checked when rendering)."""
-    import json
     try:
         with open(path, encoding="utf-8") as f:
             h = json.load(f)
@@ -102,10 +140,10 @@ def _plan_model(path, form_requested, size):
     except (OSError, ValueError, KeyError, TypeError) as e:
         raise model_file.ModelFileError(f"{path}: not a readable model header ({e})") from None
     r = min(size, r) if size else r
-    form, _ = forms.choose_form(form_requested or codegen.get("form", "auto"), r)
+    form, _ = forms.choose_form(form_requested or codegen["form"], r)
     emit._import_jinja2()
     return {"name": name, "form": form, "depends": [os.path.abspath(payload)],
-            "outputs": forms.output_files(name, form, bool(codegen.get("embed_mesh", False)))}
+            "outputs": forms.output_files(name, form, bool(codegen["embed_mesh"]))}
 
 
 def main(argv=None):
@@ -169,7 +207,3 @@ def main(argv=None):
         print(f"stvkc_render: {ctx['name']}: r = {model.r}, {ctx['form']}, {ctx['scalar']} -> "
               f"{', '.join(sorted(files))}", file=sys.stderr)
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
