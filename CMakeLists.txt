@@ -17,6 +17,7 @@ find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)
 find_package(tomlplusplus REQUIRED CONFIG)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
+find_package(CLI11 CONFIG REQUIRED)
 find_package(spectra REQUIRED CONFIG PATHS /usr/share/spectra/cmake)
 # The renderer must run on an interpreter that has Jinja2 (scripts/setup.sh installs it).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

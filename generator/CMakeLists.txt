@@ -25,6 +25,6 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/common/tool_paths.cpp PR
 
 file(GLOB STVKC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(stvkc ${STVKC_CLI_SOURCES})
-target_link_libraries(stvkc PRIVATE stvkc_core)
+target_link_libraries(stvkc PRIVATE stvkc_core CLI11::CLI11)
 
 set_target_properties(stvkc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -7,7 +7,8 @@ have() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok ins
 # clang-14 with its runtime libraries: the second compiler of the generated-code test and the
 # libFuzzer targets.
 for pkg in cmake ninja-build g++ libeigen3-dev libfmt-dev libspectra-dev libtomlplusplus-dev \
-           libgtest-dev libbenchmark-dev gnuplot-nox nlohmann-json3-dev clang-14 libclang-rt-14-dev; do
+           libgtest-dev libbenchmark-dev gnuplot-nox nlohmann-json3-dev libcli11-dev clang-14 \
+           libclang-rt-14-dev; do
   have "$pkg" || need+=("$pkg")
 done
 python_ok=1

@@ -1,5 +1,6 @@
 // The stvkc binary end to end: output formats of modes, static and simulate, the ParaView
-// series, and the exit codes of bad usage (2) and user errors (1). Each test runs the built
+// series, precompute's output names, help and --version, and the exit codes of bad usage (2)
+// and user errors (1). Each test runs the built
 // binary in a shell and works in its own temporary folder.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -9,13 +10,16 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fem/problem.hpp"
+#include "model/model_file.hpp"
 #include "sim/modes.hpp"
 #include "sim/static_solve.hpp"
 
@@ -249,21 +253,24 @@ TEST_F(Cli, VtkSeriesListsTheFilesItWrote) {
   EXPECT_NE(frame.find("</VTKFile>"), std::string::npos);
 }
 
-// Bad usage exits with 2 and says what was wrong, followed by the usage text.
+// Bad usage exits with 2 and says what was wrong, followed by the command's usage line.
 TEST_F(Cli, BadUsageExitsWithTwo) {
   const std::string scene = quote(kCantilever);
   struct Case {
     std::string args, message;
   };
   const Case cases[] = {
-      {"frobnicate " + scene, "unknown command 'frobnicate'"},
-      {"", "usage: stvkc"},
-      {"simulate " + scene + " --full", "needs -o"},
+      {"", "no command given"},
+      {"simulate " + scene + " --full", "-o is required"},
       {"simulate " + scene + " -o " + quote(dir_ / "t.csv"), "--full"},
+      {"simulate " + scene + " --full --model m.json -o " + quote(dir_ / "t.csv"),
+       "--model goes with --reduced"},
       {"static " + scene, "--full"},
-      {"modes " + scene + " -n four", "needs a whole number"},
-      {"modes " + scene + " --frequency", "unknown option --frequency"},
-      {"modes", "takes one scene file, got 0"},
+      {"modes", "SCENE is required"},
+      {"modes " + scene + " " + scene, "unexpected argument"},
+      {"generate m.json -o " + quote(dir_) + " --form fast", "--form: fast not in"},
+      {"report " + scene + " --bases lma,pca", "--bases: pca not in"},
+      {"precompute " + scene + " -o " + quote(dir_ / "m.bin"), "-o names the model"},
   };
   for (const Case& c : cases) {
     const RunResult r = stvkc(c.args);
@@ -272,6 +279,150 @@ TEST_F(Cli, BadUsageExitsWithTwo) {
     EXPECT_NE(r.err.find("usage: stvkc"), std::string::npos) << c.args << "\n" << r.err;
   }
   EXPECT_FALSE(fs::exists(dir_ / "t.csv"));  // nothing written on bad usage
+}
+
+// An unknown option, before or after the command, is bad usage that names the option and
+// points at the help; nothing runs.
+TEST_F(Cli, UnknownOptionExitsWithTwo) {
+  const std::string scene = quote(kCantilever);
+  for (const std::string args : {"modes " + scene + " --frequency", "--frequency modes " + scene,
+                                 "static " + scene + " --full --frequency"}) {
+    const RunResult r = stvkc(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find("unknown option --frequency"), std::string::npos) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find("--help"), std::string::npos) << args << "\n" << r.err;
+    EXPECT_TRUE(r.out.empty()) << args << "\n" << r.out;
+  }
+}
+
+// An unknown command is named, with the list of the real ones.
+TEST_F(Cli, UnknownCommandExitsWithTwo) {
+  const RunResult r = stvkc("frobnicate " + quote(kCantilever));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("stvkc: unknown command 'frobnicate'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("modes, precompute, generate, report, static, simulate"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("Run 'stvkc --help'"), std::string::npos) << r.err;
+}
+
+// An option given last without its value is bad usage naming the option, not a crash or a
+// silently taken default.
+TEST_F(Cli, MissingValueExitsWithTwo) {
+  const std::string scene = quote(kCantilever);
+  const std::pair<std::string, std::string> cases[] = {
+      {"modes " + scene + " -n", "-n"},
+      {"simulate " + scene + " --full -o", "-o"},
+      {"simulate " + scene + " --full -o t.csv --vtk", "--vtk"},
+      {"precompute " + scene + " -o m --size", "--size"},
+      {"report " + scene + " --sizes", "--sizes"},
+      {"generate m.json -o", "-o"},
+  };
+  for (const auto& [args, option] : cases) {
+    const RunResult r = stvkc(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(fmt::format("option {} needs a value", option)), std::string::npos)
+        << args << "\n"
+        << r.err;
+    EXPECT_NE(r.err.find("usage: stvkc"), std::string::npos) << args << "\n" << r.err;
+  }
+}
+
+// Numbers are whole and in range as typed: "2.5" is not read as 2, nor "-1" wrapped around.
+TEST_F(Cli, BadNumbersExitWithTwo) {
+  const std::string scene = quote(kCantilever);
+  const std::pair<std::string, std::string> cases[] = {
+      {"modes " + scene + " -n four", "-n: needs a whole number >= 1, not 'four'"},
+      {"modes " + scene + " -n 0", "-n: needs a whole number >= 1, not '0'"},
+      {"precompute " + scene + " -o m --size 2.5", "--size: needs a whole number >= 1, not '2.5'"},
+      {"precompute " + scene + " -o m --size 0", "--size: needs a whole number >= 1, not '0'"},
+      {"precompute " + scene + " -o m --threads -1", "--threads: needs a whole number >= 0"},
+      {"simulate " + scene + " --full -o t.csv --vtk-every 0", "--vtk-every: needs a whole number"},
+      {"report " + scene + " --sizes 5,x", "--sizes: needs a whole number >= 1, not 'x'"},
+      {"report " + scene + " --projection-steps 1e3", "--projection-steps: needs a whole number"},
+  };
+  for (const auto& [args, message] : cases) {
+    const RunResult r = stvkc(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << "\n" << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "m.json"));
+}
+
+// Every command's help, as -h and --help (and `stvkc help CMD`), goes to stdout with exit 0 and
+// lists each of the command's options; options with a default show it.
+TEST_F(Cli, HelpOfEveryCommandListsItsOptions) {
+  const std::map<std::string, std::vector<std::string>> options = {
+      {"modes", {"SCENE", "-n N=10"}},
+      {"precompute", {"INPUT", "-o NAME", "--size r", "--threads N=0", "--quiet"}},
+      {"generate",
+       {"MODEL", "-o DIR", "--form", "auto,unrolled,table", "--scalar", "double,float", "--name"}},
+      {"report",
+       {"SCENE", "--sizes r=[5,10,20,30]", "--bases", "=[lma,md]", "-o DIR",
+        "--projection-steps N=100", "--quiet", "--no-plots"}},
+      {"static", {"SCENE", "--full", "--reduced", "--model", "--quiet", "-o FILE=u.csv"}},
+      {"simulate",
+       {"SCENE", "--full", "--reduced", "--model", "--quiet", "-o FILE", "--vtk DIR",
+        "--vtk-every N=1"}},
+  };
+  for (const auto& [command, expected] : options) {
+    for (const std::string& args :
+         {command + " --help", command + " -h", "help " + command, command + " x.toml --help"}) {
+      const RunResult r = stvkc(args);
+      EXPECT_EQ(r.code, 0) << args << "\n" << r.err;
+      EXPECT_TRUE(r.err.empty()) << args << "\n" << r.err;
+      EXPECT_NE(r.out.find("usage: stvkc " + command + " [OPTIONS]"), std::string::npos)
+          << args << "\n"
+          << r.out;
+      for (const std::string& option : expected)
+        EXPECT_NE(r.out.find(option), std::string::npos) << args << ": " << option << "\n" << r.out;
+    }
+  }
+}
+
+// The top-level help lists every command.
+TEST_F(Cli, HelpListsTheCommands) {
+  for (const char* args : {"--help", "-h", "help"}) {
+    const RunResult r = stvkc(args);
+    EXPECT_EQ(r.code, 0) << args << "\n" << r.err;
+    EXPECT_NE(r.out.find("usage: stvkc [OPTIONS] COMMAND"), std::string::npos) << r.out;
+    for (const char* command : {"modes", "precompute", "generate", "report", "static", "simulate"})
+      EXPECT_NE(r.out.find(fmt::format("\n  {} ", command)), std::string::npos)
+          << args << ": " << command << "\n"
+          << r.out;
+    EXPECT_NE(r.out.find("--version"), std::string::npos) << r.out;
+  }
+}
+
+TEST_F(Cli, VersionPrintsTheVersion) {
+  const RunResult r = stvkc("--version");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "stvkc " STVKC_VERSION "\n");
+}
+
+// -o NAME without .json writes NAME.json and NAME.bin, for a precompute and for a cut; a
+// NAME.json is taken as it is (not NAME.json.json). Both models read back at their size.
+TEST_F(Cli, PrecomputeOutputWithoutJsonWritesHeaderAndPayload) {
+  const fs::path scene = short_scene();
+  RunResult r = stvkc(
+      fmt::format("precompute {} --size 4 --quiet -o {}", quote(scene), quote(dir_ / "model")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "model.json"));
+  EXPECT_TRUE(fs::exists(dir_ / "model.bin"));
+  EXPECT_FALSE(fs::exists(dir_ / "model"));
+  EXPECT_EQ(read_model(dir_ / "model.json").r, 4);
+
+  r = stvkc(
+      fmt::format("precompute {} --size 2 -o {}", quote(dir_ / "model.json"), quote(dir_ / "cut")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "cut.bin"));
+  EXPECT_EQ(read_model(dir_ / "cut.json").r, 2);
+
+  r = stvkc(fmt::format("precompute {} --size 3 -o {}", quote(dir_ / "model.json"),
+                        quote(dir_ / "cut3.json")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "cut3.json.json"));
+  EXPECT_TRUE(fs::exists(dir_ / "cut3.bin"));
+  EXPECT_EQ(read_model(dir_ / "cut3.json").r, 3);
 }
 
 // A scene file that does not exist is a user error (1), and the message names it.

@@ -1,5 +1,7 @@
 #include <fmt/format.h>
 
+#include <charconv>
+
 #include "cli/commands.hpp"
 #include "common/sha256.hpp"
 #include "model/model_file.hpp"
@@ -7,44 +9,63 @@
 
 namespace stvkc {
 
-std::string scene_argument(const Args& args, const char* command) {
-  if (args.positional().size() != 1)
-    throw UsageError(
-        fmt::format("'{}' takes one scene file, got {}", command, args.positional().size()));
-  return args.positional()[0];
+CLI::Validator whole_number(int min) {
+  // No description: it would be appended to the type name in the help ("N:..."); each option's
+  // help text states its range instead.
+  return CLI::Validator(
+      [min](std::string& text) -> std::string {
+        int x = 0;
+        const char* end = text.data() + text.size();
+        const auto [last, ec] = std::from_chars(text.data(), end, x);
+        if (ec != std::errc() || last != end || x < min)
+          return fmt::format("needs a whole number >= {}, not '{}'", min, text);
+        return {};
+      },
+      "");
 }
 
-bool full_or_reduced(const Args& args, const char* command) {
-  const bool full = args.flag("--full"), reduced = args.flag("--reduced");
-  if (full == reduced)
+void add_solve_choice(CLI::App& command, SolveChoice& choice) {
+  command.add_flag("--full", choice.full, "solve the full-space reference (the FEM mesh)");
+  command.add_flag("--reduced", choice.reduced, "solve the reduced model");
+  command
+      .add_option("--model", choice.model,
+                  "with --reduced: a saved model (MODEL.json) instead of precomputing one")
+      ->type_name("MODEL.json");
+  command.add_flag("--quiet", choice.quiet, "no progress on stderr");
+}
+
+bool full_or_reduced(const SolveChoice& choice, const char* command) {
+  if (choice.full == choice.reduced)
     throw UsageError(
         fmt::format("'{}' needs exactly one of --full (the full-space reference) and "
                     "--reduced (the reduced model)",
                     command));
-  if (full && args.value("--model")) throw UsageError("--model goes with --reduced, not --full");
-  return full;
+  if (choice.full && !choice.model.empty())
+    throw UsageError("--model goes with --reduced, not --full");
+  return choice.full;
 }
 
-ReducedModel reduced_model_for(const Args& args, const Problem& p) {
-  if (auto file = args.value("--model")) {
-    ReducedModel m = read_model(*file);
+ReducedModel reduced_model_for(const SolveChoice& choice, const Problem& p) {
+  if (!choice.model.empty()) {
+    const std::string& file = choice.model;
+    ReducedModel m = read_model(file);
     // U and the trajectory are sized by the scene's mesh: a model of another mesh cannot serve it.
     if (m.dim != p.mesh().dim || m.U.rows() != p.mesh().num_dofs())
       fail(
           "{}: the model has {} vertices ({} DOFs), but the mesh {} of {} has {}; precompute a "
           "model for this scene",
-          *file, m.rest_positions.cols(), m.U.rows(), p.mesh().source, p.scene.file.string(),
+          file, m.rest_positions.cols(), m.U.rows(), p.mesh().source, p.scene.file.string(),
           p.mesh().num_vertices());
     if (!m.provenance.scene_sha256.empty() && std::filesystem::is_regular_file(p.scene.file) &&
         m.provenance.scene_sha256 != sha256_file(p.scene.file))
       fmt::print(stderr,
                  "stvkc: warning: {} was precomputed from another version of {}; its loads and "
                  "settings are the model's\n",
-                 *file, p.scene.file.string());
+                 file, p.scene.file.string());
     return m;
   }
   PrecomputeOptions o;
-  o.progress = !args.flag("--quiet");
+  o.progress = !choice.quiet;
   return precompute(p, o);
 }
 

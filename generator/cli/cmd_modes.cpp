@@ -1,4 +1,7 @@
+// stvkc modes SCENE [-n N]: natural frequencies of the constrained linear model.
 #include <fmt/format.h>
+
+#include <memory>
 
 #include "cli/commands.hpp"
 #include "common/error.hpp"
@@ -6,18 +9,35 @@
 
 namespace stvkc {
 
-int cmd_modes(const std::vector<std::string>& argv) {
-  const Args args(argv, {"-n"}, {});
-  const std::string scene = scene_argument(args, "modes");
-  const Problem p = load_problem(scene);
-  const int n = args.int_value("-n", 10);
+namespace {
+
+struct ModesOptions {
+  std::string scene;
+  int n = 10;
+};
+
+int run_modes(const ModesOptions& o) {
+  const Problem p = load_problem(o.scene);
   const int free = static_cast<int>(p.fem->rest_stiffness().rows());
-  if (n < 1 || n >= free)
-    fail("{}: modes -n {} asks for {} modes of a mesh with {} free DOFs; ask for 1 to {}", scene, n,
-         n, free, free - 1);
-  const Modes m = linear_modes(p.fem->rest_stiffness(), p.fem->mass(), n);
+  if (o.n >= free)
+    fail("{}: modes -n {} asks for {} modes of a mesh with {} free DOFs; ask for 1 to {}", o.scene,
+         o.n, o.n, free, free - 1);
+  const Modes m = linear_modes(p.fem->rest_stiffness(), p.fem->mass(), o.n);
   for (double f : m.frequencies_hz()) fmt::print("{}\n", f);
   return 0;
+}
+
+}  // namespace
+
+Command add_modes(CLI::App& parent) {
+  auto o = std::make_shared<ModesOptions>();
+  CLI::App* c =
+      parent.add_subcommand("modes", "natural frequencies (Hz) of the constrained linear model");
+  c->add_option("SCENE", o->scene, "the scene file (.toml)")->type_name("")->required();
+  c->add_option("-n", o->n, "how many of the lowest modes (>= 1)")
+      ->type_name("N")
+      ->check(whole_number(1));
+  return {c, [o] { return run_modes(*o); }};
 }
 
 }  // namespace stvkc

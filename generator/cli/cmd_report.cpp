@@ -2,7 +2,7 @@
 #include <fmt/format.h>
 #include <fmt/os.h>
 
-#include <sstream>
+#include <memory>
 
 #include "cli/commands.hpp"
 #include "report/report.hpp"
@@ -13,46 +13,20 @@ namespace stvkc {
 
 namespace {
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
+struct ReportArgs {
+  ReportOptions options;
+  std::string scene;
+  std::string out_dir;  // empty: out/report/<the scene's folder>
+  bool quiet = false, no_plots = false;
+};
 
-}  // namespace
-
-int cmd_report(const std::vector<std::string>& argv) {
-  const Args args(argv, {"-o", "--sizes", "--bases", "--projection-steps"},
-                  {"--quiet", "--no-plots"});
-  ReportOptions o;
-  o.scene = scene_argument(args, "report");
-  if (auto sizes = args.value("--sizes")) {
-    o.sizes.clear();
-    for (const auto& s : split(*sizes)) {
-      size_t used = 0;
-      int r = 0;
-      try {
-        r = std::stoi(s, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != s.size() || r < 1)
-        throw UsageError(
-            fmt::format("--sizes takes whole numbers >= 1 separated by commas, not '{}'", s));
-      o.sizes.push_back(r);
-    }
-  }
-  if (auto bases = args.value("--bases")) o.bases = split(*bases);
-  for (const auto& b : o.bases)
-    if (b != "lma" && b != "md")
-      throw UsageError(fmt::format("--bases takes lma and/or md, not '{}'", b));
-  o.projection_steps = args.int_value("--projection-steps", o.projection_steps);
-  o.progress = !args.flag("--quiet");
+int report_command(ReportArgs& a) {
+  ReportOptions& o = a.options;
+  o.scene = a.scene;
+  o.progress = !a.quiet;
   const std::string stem = o.scene.parent_path().filename().string();
   o.out_dir =
-      args.value("-o").value_or(fmt::format("out/report/{}", stem.empty() ? "scene" : stem));
+      a.out_dir.empty() ? fmt::format("out/report/{}", stem.empty() ? "scene" : stem) : a.out_dir;
   std::filesystem::create_directories(o.out_dir);
 
   const ReportResult res = run_report(o);
@@ -65,7 +39,7 @@ int cmd_report(const std::vector<std::string>& argv) {
   }
   written.push_back(o.out_dir / "report.csv");
   std::vector<std::filesystem::path> plots;
-  if (!args.flag("--no-plots")) plots = write_plots(res, o.out_dir);
+  if (!a.no_plots) plots = write_plots(res, o.out_dir);
   {
     auto md = fmt::output_file((o.out_dir / "report.md").string());
     md.print(
@@ -82,6 +56,39 @@ int cmd_report(const std::vector<std::string>& argv) {
   fmt::print("\nwrote:\n");
   for (const auto& p : written) fmt::print("  {}\n", p.string());
   return 0;
+}
+
+}  // namespace
+
+Command add_report(CLI::App& parent) {
+  auto a = std::make_shared<ReportArgs>();
+  ReportOptions& o = a->options;
+  CLI::App* c = parent.add_subcommand(
+      "report", "error against run time: full space vs generated solvers and baselines");
+  c->add_option("SCENE", a->scene, "the scene file (.toml)")->type_name("")->required();
+  // One comma-separated argument per option (allow_extra_args off), so "--sizes 5,10 SCENE"
+  // leaves the scene alone.
+  c->add_option("--sizes", o.sizes, "the sizes r to compare, comma-separated (each >= 1)")
+      ->type_name("r")
+      ->delimiter(',')
+      ->allow_extra_args(false)
+      ->check(whole_number(1));
+  c->add_option("--bases", o.bases,
+                "the bases to compare, comma-separated: lma (linear modes), md (modes and modal "
+                "derivatives)")
+      ->type_name("BASIS")
+      ->delimiter(',')
+      ->allow_extra_args(false)
+      ->check(CLI::IsMember({"lma", "md"}));
+  c->add_option("-o", a->out_dir, "the folder for the outputs (default: out/report/<scene folder>)")
+      ->type_name("DIR");
+  c->add_option("--projection-steps", o.projection_steps,
+                "steps the projection baseline is timed on (>= 1)")
+      ->type_name("N")
+      ->check(whole_number(1));
+  c->add_flag("--quiet", a->quiet, "no progress on stderr");
+  c->add_flag("--no-plots", a->no_plots, "no plots or animation, only the table and CSV");
+  return {c, [a] { return report_command(*a); }};
 }
 
 }  // namespace stvkc

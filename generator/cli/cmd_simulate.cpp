@@ -1,5 +1,8 @@
+// stvkc simulate SCENE --full|--reduced -o traj.csv [--model M] [--vtk DIR [--vtk-every N]]:
+// time integration over the scene's steps.
 #include <fmt/format.h>
 
+#include <memory>
 #include <optional>
 
 #include "cli/commands.hpp"
@@ -10,23 +13,25 @@
 
 namespace stvkc {
 
-int cmd_simulate(const std::vector<std::string>& argv) {
-  const Args args(argv, {"-o", "--vtk", "--vtk-every", "--model"},
-                  {"--full", "--reduced", "--quiet"});
-  const bool full = full_or_reduced(args, "simulate");
-  const Problem p = load_problem(scene_argument(args, "simulate"));
-  const auto out = args.value("-o");
-  if (!out) throw UsageError("'simulate' needs -o traj.csv");
-  const int every = args.int_value("--vtk-every", 1);
-  if (every < 1) throw UsageError("--vtk-every needs a whole number >= 1");
-  TrajectoryCsv csv(*out, p.mesh().num_vertices(), p.mesh().dim);
+namespace {
+
+struct SimulateArgs {
+  std::string scene, out, vtk_dir;
+  int vtk_every = 1;
+  SolveChoice choice;
+};
+
+int run_simulate(const SimulateArgs& a) {
+  const bool full = full_or_reduced(a.choice, "simulate");
+  const Problem p = load_problem(a.scene);
+  TrajectoryCsv csv(a.out, p.mesh().num_vertices(), p.mesh().dim);
   std::optional<VtkSeries> vtk;
-  if (auto dir = args.value("--vtk")) vtk.emplace(*dir, p.scene.name, p.mesh());
+  if (!a.vtk_dir.empty()) vtk.emplace(a.vtk_dir, p.scene.name, p.mesh());
   const auto on_step = [&](int step, double t, const Eigen::VectorXd& u) {
     csv.write(t, u);
-    if (vtk && step % every == 0) vtk->write(t, u);
+    if (vtk && step % a.vtk_every == 0) vtk->write(t, u);
   };
-  const bool progress = !args.flag("--quiet");
+  const bool progress = !a.choice.quiet;
   if (full) {
     FullSimOptions options;
     options.progress = progress;
@@ -35,15 +40,15 @@ int cmd_simulate(const std::vector<std::string>& argv) {
                "simulate (full): {} steps, {} Newton iterations (at most {} in a step), "
                "{:.3f} s, {:.1f} us/step; wrote {}\n",
                s.steps, s.newton_iterations, s.max_newton_iterations, s.seconds,
-               s.steps ? 1e6 * s.seconds / s.steps : 0.0, *out);
+               s.steps ? 1e6 * s.seconds / s.steps : 0.0, a.out);
   } else {
-    const ReducedModel m = reduced_model_for(args, p);
+    const ReducedModel m = reduced_model_for(a.choice, p);
     const ReducedSimStats s = simulate_reduced(m, on_step, true, progress);
     fmt::print(stderr,
                "simulate (reduced, r = {}): {} steps, {} fallback solves, {:.3f} s, {:.2f} "
                "us/step (reference evaluator); wrote {}\n",
                m.r, s.steps, s.fallbacks, s.seconds, s.steps ? 1e6 * s.seconds / s.steps : 0.0,
-               *out);
+               a.out);
     if (s.diverged) {
       if (vtk) vtk->finish();
       fmt::print(stderr,
@@ -56,6 +61,24 @@ int cmd_simulate(const std::vector<std::string>& argv) {
   }
   if (vtk) vtk->finish();
   return 0;
+}
+
+}  // namespace
+
+Command add_simulate(CLI::App& parent) {
+  auto a = std::make_shared<SimulateArgs>();
+  CLI::App* c = parent.add_subcommand("simulate", "time integration over the scene's steps");
+  c->add_option("SCENE", a->scene, "the scene file (.toml)")->type_name("")->required();
+  add_solve_choice(*c, a->choice);
+  c->add_option("-o", a->out, "the trajectory CSV to write (a row per step)")
+      ->type_name("FILE")
+      ->required();
+  c->add_option("--vtk", a->vtk_dir, "also write a ParaView series (.pvd + .vtu) into DIR")
+      ->type_name("DIR");
+  c->add_option("--vtk-every", a->vtk_every, "with --vtk: a frame every N steps (>= 1)")
+      ->type_name("N")
+      ->check(whole_number(1));
+  return {c, [a] { return run_simulate(*a); }};
 }
 
 }  // namespace stvkc

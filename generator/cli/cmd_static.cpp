@@ -1,4 +1,7 @@
+// stvkc static SCENE --full|--reduced [-o u.csv]: equilibrium under the loads active at t = 0.
 #include <fmt/format.h>
+
+#include <memory>
 
 #include "cli/commands.hpp"
 #include "sim/reduced_simulation.hpp"
@@ -7,16 +10,22 @@
 
 namespace stvkc {
 
-int cmd_static(const std::vector<std::string>& argv) {
-  const Args args(argv, {"-o", "--model"}, {"--full", "--reduced", "--quiet"});
-  const bool full = full_or_reduced(args, "static");
-  const Problem p = load_problem(scene_argument(args, "static"));
-  const std::string out = args.value("-o").value_or("u.csv");
+namespace {
+
+struct StaticArgs {
+  std::string scene;
+  std::string out = "u.csv";
+  SolveChoice choice;
+};
+
+int run_static(const StaticArgs& a) {
+  const bool full = full_or_reduced(a.choice, "static");
+  const Problem p = load_problem(a.scene);
   Eigen::VectorXd u;
   if (full) {
     StaticOptions options;
     options.tolerance = p.scene.integrator.tolerance;
-    options.progress = !args.flag("--quiet");
+    options.progress = !a.choice.quiet;
     const StaticResult r =
         solve_static(*p.fem, external_force(p.loads, 0.0, p.mesh().num_dofs()), options);
     u = r.u;
@@ -25,15 +34,27 @@ int cmd_static(const std::vector<std::string>& argv) {
                "residual {:.2e}\n",
                r.increments, r.newton_iterations, r.relative_residual);
   } else {
-    const ReducedModel m = reduced_model_for(args, p);
+    const ReducedModel m = reduced_model_for(a.choice, p);
     u = m.U * solve_reduced_static(m);
     fmt::print(stderr, "static (reduced, r = {})\n", m.r);
   }
-  TrajectoryCsv csv(out, p.mesh().num_vertices(), p.mesh().dim);
+  TrajectoryCsv csv(a.out, p.mesh().num_vertices(), p.mesh().dim);
   csv.write(0.0, u);
   fmt::print(stderr, "max |u| = {:.6g} m; wrote {}\n",
-             u.reshaped(p.mesh().dim, p.mesh().num_vertices()).colwise().norm().maxCoeff(), out);
+             u.reshaped(p.mesh().dim, p.mesh().num_vertices()).colwise().norm().maxCoeff(), a.out);
   return 0;
+}
+
+}  // namespace
+
+Command add_static(CLI::App& parent) {
+  auto a = std::make_shared<StaticArgs>();
+  CLI::App* c =
+      parent.add_subcommand("static", "static equilibrium under the loads active at t = 0");
+  c->add_option("SCENE", a->scene, "the scene file (.toml)")->type_name("")->required();
+  add_solve_choice(*c, a->choice);
+  c->add_option("-o", a->out, "the displacement CSV to write")->type_name("FILE");
+  return {c, [a] { return run_static(*a); }};
 }
 
 }  // namespace stvkc

@@ -1,27 +1,53 @@
 #pragma once
+// The subcommands of stvkc. Each one registers its options on the CLI11 app and hands back what
+// to run once the command line has parsed; main.cpp owns parsing, help, and the exit codes.
+#include <CLI/CLI.hpp>
+#include <functional>
 #include <string>
-#include <vector>
 
-#include "cli/args.hpp"
+#include "common/error.hpp"
 #include "fem/problem.hpp"
 #include "reduced/reduced_model.hpp"
 
 namespace stvkc {
 
-int cmd_modes(const std::vector<std::string>& argv);
-int cmd_static(const std::vector<std::string>& argv);
-int cmd_simulate(const std::vector<std::string>& argv);
-int cmd_precompute(const std::vector<std::string>& argv);
-int cmd_generate(const std::vector<std::string>& argv);
-int cmd_report(const std::vector<std::string>& argv);
+// Bad usage CLI11 cannot see (options that conflict once their meaning is known): exit code 2
+// with the command's usage, like a parse error.
+class UsageError : public Error {
+ public:
+  using Error::Error;
+};
 
-// The scene argument of a subcommand: exactly one positional.
-std::string scene_argument(const Args& args, const char* command);
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;  // called only after the command line parsed
+};
+
+Command add_modes(CLI::App& parent);
+Command add_precompute(CLI::App& parent);
+Command add_generate(CLI::App& parent);
+Command add_report(CLI::App& parent);
+Command add_static(CLI::App& parent);
+Command add_simulate(CLI::App& parent);
+
+// Checks a whole number >= min on the text as typed, before CLI11 converts it, so "2.5", "4x"
+// and "four" are refused with one message instead of being truncated or wrapped around.
+CLI::Validator whole_number(int min);
+
+// The options of a command that runs the full space or the reduced model (static, simulate).
+struct SolveChoice {
+  bool full = false, reduced = false;
+  std::string model;  // --model FILE; empty: precompute from the scene in memory
+  bool quiet = false;
+};
+
+// Adds --full, --reduced, --model and --quiet to a command.
+void add_solve_choice(CLI::App& command, SolveChoice& choice);
 
 // --full or --reduced, exactly one; true for --full.
-bool full_or_reduced(const Args& args, const char* command);
+bool full_or_reduced(const SolveChoice& choice, const char* command);
 
 // The reduced model of a --reduced run: --model FILE, or precomputed from the scene in memory.
-ReducedModel reduced_model_for(const Args& args, const Problem& problem);
+ReducedModel reduced_model_for(const SolveChoice& choice, const Problem& problem);
 
 }  // namespace stvkc
