@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The runtime benchmarks: configures build-bench/ with the generated models of the bench scene
-# (-DSTVKC_BENCH_MODELS=ON; tests off, they are not needed here), builds with -j2 (JOBS=n to
-# change), then runs machine_limits, bench_runtime and bench_precompute. Everything goes to
+# (CMakePresets.json's bench preset: STVKC_BENCH_MODELS=ON, tests off, they are not needed
+# here), builds its four programs with -j2 (JOBS=n to change), then runs machine_limits, bench_runtime and bench_precompute. Everything goes to
 # out/bench/:
 #   machine.json, machine_limits.txt      this machine's FMA peak and read bandwidths (one core)
 #   bench_runtime.{json,txt}              per-call and per-step times of every model and baseline
@@ -22,10 +22,8 @@ jobs="${JOBS:-2}"
 out=out/bench
 mkdir -p "$out"
 
-cmake -S . -B build-bench -G Ninja -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE="$py" \
-  -DSTVKC_BENCH_MODELS=ON -DSTVKC_BUILD_TESTS=OFF -DSTVKC_BUILD_BENCH=ON >/dev/null
-cmake --build build-bench -j "$jobs" --target machine_limits bench_runtime bench_solve \
-  bench_precompute
+cmake --preset bench -DPython3_EXECUTABLE="$py" >/dev/null
+cmake --build --preset bench -j "$jobs"
 "$py" bench/bench_summary.py build-times build-bench > "$out/build_times.tsv"
 
 : > "$out/load.txt"

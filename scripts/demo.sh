@@ -5,7 +5,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
-./scripts/build.sh
+# Only the program: the report renders and compiles its solvers itself at run time, from sources
+# in the tree (templates, runtime/, generator/report_driver/solver_driver.cpp), so the test suite
+# and the benchmarks would only cost time here (scripts/test.sh builds them).
+./scripts/build.sh stvkc
 out=out/demo
 rm -rf "$out"
 ./build/stvkc report examples/cantilever/scene.toml --sizes 5,10,20,30 --bases lma,md -o "$out"

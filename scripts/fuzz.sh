@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets (fuzz/) with clang, ASan and UBSan in build-fuzz/ and runs each for
-# SECONDS (default 30) from its seed corpus in fuzz/corpus/<target>/. New inputs go to
+# Builds the libFuzzer targets (fuzz/) with clang, ASan and UBSan in build-fuzz/ (CMakePresets.json's
+# fuzz preset) and runs each for SECONDS (default 30) from its seed corpus in
+# fuzz/corpus/<target>/. New inputs go to
 # build-fuzz/corpus/<target>/ (the committed seeds stay as they are), a crash, leak, timeout or
 # sanitizer report to build-fuzz/artifacts/. Exits non-zero if any target found something.
 #   scripts/fuzz.sh [SECONDS] [TARGET...]      TARGET: scene gmsh triangle basis model
@@ -10,11 +11,14 @@ seconds="${1:-30}"
 shift || true
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then targets=(scene gmsh triangle basis model); fi
+. scripts/lib/jinja_python.sh fuzz
+# The fuzz preset names clang++-14; CXX_FUZZ picks another clang.
+compiler=()
+if [ -n "${CXX_FUZZ:-}" ]; then compiler=(-DCMAKE_CXX_COMPILER="$CXX_FUZZ"); fi
 cxx="${CXX_FUZZ:-clang++-14}"
 command -v "$cxx" >/dev/null || { echo "fuzz: $cxx not found (set CXX_FUZZ)" >&2; exit 1; }
-cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$cxx" \
-  -DSTVKC_FUZZ=ON -DSTVKC_BUILD_TESTS=OFF -DSTVKC_BUILD_BENCH=OFF -DSTVKC_NATIVE=OFF >/dev/null
-cmake --build build-fuzz -j "${JOBS:-2}" --target stvkc_fuzz
+cmake --preset fuzz -DPython3_EXECUTABLE="$py" "${compiler[@]}" >/dev/null
+cmake --build --preset fuzz -j "${JOBS:-2}"
 mkdir -p build-fuzz/artifacts build-fuzz/logs
 failed=()
 for t in "${targets[@]}"; do

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Set-up, build, and the whole test suite.
+# Set-up, build of everything, and the whole test suite (CMakePresets.json's default presets).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
 ./scripts/build.sh
-ctest --test-dir build --output-on-failure -j "$(nproc)"
+ctest --preset default -j "${JOBS:-$(nproc)}"

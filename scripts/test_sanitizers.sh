@@ -16,9 +16,9 @@ case "${1:-}" in
   *) echo "usage: scripts/test_sanitizers.sh [--ci]" >&2; exit 2 ;;
 esac
 jobs="${JOBS:-$(nproc)}"
-# Also for what runs at build time (test discovery, stvk_add_model's precompute).
-export ASAN_OPTIONS="detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1"
-export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+# ASAN_OPTIONS and UBSAN_OPTIONS come from the asan configure preset, which its build preset
+# inherits too: what runs at build time (test discovery, stvk_add_model's precompute) is
+# instrumented as well.
 start=$(date +%s)
 cmake --preset asan -DPython3_EXECUTABLE="$py" >/dev/null
 cmake --build --preset asan -j "$jobs"
