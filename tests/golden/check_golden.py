@@ -74,7 +74,12 @@ def main():
         with tempfile.TemporaryDirectory(prefix="stvkc_golden_") as tmp:
             first = render_to(model_path, os.path.join(tmp, "a"))
             second = render_to(model_path, os.path.join(tmp, "b"))
-            for fname in sorted(first):
+            if sorted(first) != sorted(second):
+                print(f"FAIL: {label}: two renders of the same model wrote different files "
+                      f"({', '.join(sorted(first))} against {', '.join(sorted(second))}); the "
+                      f"renderer is not deterministic")
+                failed = True
+            for fname in sorted(set(first) & set(second)):
                 with open(os.path.join(tmp, "a", fname), "rb") as fa, \
                         open(os.path.join(tmp, "b", fname), "rb") as fb:
                     if fa.read() != fb.read():
