@@ -406,7 +406,6 @@ TEST_F(BadInput, BasisSizesBeyondTheModel) {
                {"s.toml: basis.linear_modes = 8 but the model has only 8 free DOFs"});
   expect_error("modes s.toml -n 8",
                {"s.toml: modes -n 8 asks for 8 modes of a mesh with 8 free DOFs; ask for 1 to 7"});
-  expect_error("modes s.toml -n 0", {"s.toml: modes -n 0 asks for 0 modes"});
   // More vectors than the modes and their derivatives provide: 3 + 3·4/2 = 9.
   write("s.toml", replaced(beam_scene(), "size = 4", "size = 10"));
   expect_error("precompute s.toml -o m.json",
@@ -570,10 +569,10 @@ TEST_F(BadInput, ModelOfAnotherMesh) {
 
 TEST_F(BadInput, UsageErrorsExitWithTwo) {
   write("beam.toml", beam_scene());
-  for (const char* args :
-       {"", "frobnicate", "modes", "modes beam.toml --bogus", "static beam.toml",
-        "simulate beam.toml", "simulate beam.toml --full", "modes beam.toml -n ten",
-        "precompute beam.toml -o m.txt", "precompute beam.toml -o m.json --size 0"}) {
+  for (const char* args : {"", "frobnicate", "modes", "modes beam.toml --bogus", "static beam.toml",
+                           "simulate beam.toml", "simulate beam.toml --full",
+                           "modes beam.toml -n ten", "precompute beam.toml -o m.bin",
+                           "precompute beam.toml -o m.json --size 0", "modes beam.toml -n 0"}) {
     const Outcome run = stvkc(args);
     EXPECT_TRUE(run.exited && run.status == 2) << "stvkc " << args << "\n" << run.output;
     EXPECT_NE(run.output.find("usage: stvkc"), std::string::npos) << run.output;

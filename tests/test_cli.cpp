@@ -285,8 +285,8 @@ TEST_F(Cli, BadUsageExitsWithTwo) {
 // points at the help; nothing runs.
 TEST_F(Cli, UnknownOptionExitsWithTwo) {
   const std::string scene = quote(kCantilever);
-  for (const std::string args : {"modes " + scene + " --frequency", "--frequency modes " + scene,
-                                 "static " + scene + " --full --frequency"}) {
+  for (const std::string& args : {"modes " + scene + " --frequency", "--frequency modes " + scene,
+                                  "static " + scene + " --full --frequency"}) {
     const RunResult r = stvkc(args);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
     EXPECT_NE(r.err.find("unknown option --frequency"), std::string::npos) << args << "\n" << r.err;
@@ -308,12 +308,13 @@ TEST_F(Cli, UnknownCommandExitsWithTwo) {
 // An option given last without its value is bad usage naming the option, not a crash or a
 // silently taken default.
 TEST_F(Cli, MissingValueExitsWithTwo) {
-  const std::string scene = quote(kCantilever);
+  const std::string scene = quote(kCantilever), model = quote(dir_ / "m"),
+                    csv = quote(dir_ / "t.csv");
   const std::pair<std::string, std::string> cases[] = {
       {"modes " + scene + " -n", "-n"},
       {"simulate " + scene + " --full -o", "-o"},
-      {"simulate " + scene + " --full -o t.csv --vtk", "--vtk"},
-      {"precompute " + scene + " -o m --size", "--size"},
+      {"simulate " + scene + " --full -o " + csv + " --vtk", "--vtk"},
+      {"precompute " + scene + " -o " + model + " --size", "--size"},
       {"report " + scene + " --sizes", "--sizes"},
       {"generate m.json -o", "-o"},
   };
@@ -329,14 +330,19 @@ TEST_F(Cli, MissingValueExitsWithTwo) {
 
 // Numbers are whole and in range as typed: "2.5" is not read as 2, nor "-1" wrapped around.
 TEST_F(Cli, BadNumbersExitWithTwo) {
-  const std::string scene = quote(kCantilever);
+  const std::string scene = quote(kCantilever), model = quote(dir_ / "m"),
+                    csv = quote(dir_ / "t.csv");
   const std::pair<std::string, std::string> cases[] = {
       {"modes " + scene + " -n four", "-n: needs a whole number >= 1, not 'four'"},
       {"modes " + scene + " -n 0", "-n: needs a whole number >= 1, not '0'"},
-      {"precompute " + scene + " -o m --size 2.5", "--size: needs a whole number >= 1, not '2.5'"},
-      {"precompute " + scene + " -o m --size 0", "--size: needs a whole number >= 1, not '0'"},
-      {"precompute " + scene + " -o m --threads -1", "--threads: needs a whole number >= 0"},
-      {"simulate " + scene + " --full -o t.csv --vtk-every 0", "--vtk-every: needs a whole number"},
+      {"precompute " + scene + " -o " + model + " --size 2.5",
+       "--size: needs a whole number >= 1, not '2.5'"},
+      {"precompute " + scene + " -o " + model + " --size 0",
+       "--size: needs a whole number >= 1, not '0'"},
+      {"precompute " + scene + " -o " + model + " --threads -1",
+       "--threads: needs a whole number >= 0"},
+      {"simulate " + scene + " --full -o " + csv + " --vtk-every 0",
+       "--vtk-every: needs a whole number"},
       {"report " + scene + " --sizes 5,x", "--sizes: needs a whole number >= 1, not 'x'"},
       {"report " + scene + " --projection-steps 1e3", "--projection-steps: needs a whole number"},
   };
@@ -345,7 +351,8 @@ TEST_F(Cli, BadNumbersExitWithTwo) {
     EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
     EXPECT_NE(r.err.find(message), std::string::npos) << args << "\n" << r.err;
   }
-  EXPECT_FALSE(fs::exists(dir_ / "m.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "m.json"));  // nothing written on bad usage
+  EXPECT_FALSE(fs::exists(dir_ / "t.csv"));
 }
 
 // Every command's help, as -h and --help (and `stvkc help CMD`), goes to stdout with exit 0 and

@@ -30,9 +30,10 @@ std::string command_list(const std::vector<Command>& commands) {
 
 // CLI11's message, in the project's words where it has a fixed shape; anything else as CLI11
 // says it.
-std::string parse_error_message(const CLI::ParseError& e, const CLI::App* command) {
-  if (dynamic_cast<const CLI::ExtrasError*>(&e) && command) {
-    const std::vector<std::string> extra = command->remaining();
+std::string parse_error_message(const CLI::ParseError& e, const CLI::App& app) {
+  if (dynamic_cast<const CLI::ExtrasError*>(&e)) {
+    // Recursive: an unknown option before the command is left over at the top level.
+    const std::vector<std::string> extra = app.remaining(true);
     if (!extra.empty()) {
       const bool option = !extra.front().empty() && extra.front()[0] == '-';
       return fmt::format("{} {}", option ? "unknown option" : "unexpected argument",
@@ -129,7 +130,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const auto parsed = app.get_subcommands();
     const CLI::App* command = parsed.empty() ? nullptr : parsed.front();
-    if (command) return bad_usage(*formatter, app, command, parse_error_message(e, command));
+    if (command) return bad_usage(*formatter, app, command, parse_error_message(e, app));
     // Before a command, CLI11 reports "a subcommand is required" even for an unknown option.
     const std::vector<std::string> extra = app.remaining();
     if (!extra.empty())
