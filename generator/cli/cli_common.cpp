@@ -1,38 +1,13 @@
 #include <fmt/format.h>
 
-#include <charconv>
-
 #include "cli/commands.hpp"
 #include "common/sha256.hpp"
+#include "fem/problem.hpp"
 #include "model/model_file.hpp"
 #include "reduced/precompute.hpp"
+#include "reduced/reduced_model.hpp"
 
 namespace stvkc {
-
-CLI::Validator whole_number(int min) {
-  // No description: it would be appended to the type name in the help ("N:..."); each option's
-  // help text states its range instead.
-  return CLI::Validator(
-      [min](std::string& text) -> std::string {
-        int x = 0;
-        const char* end = text.data() + text.size();
-        const auto [last, ec] = std::from_chars(text.data(), end, x);
-        if (ec != std::errc() || last != end || x < min)
-          return fmt::format("needs a whole number >= {}, not '{}'", min, text);
-        return {};
-      },
-      "");
-}
-
-void add_solve_choice(CLI::App& command, SolveChoice& choice) {
-  command.add_flag("--full", choice.full, "solve the full-space reference (the FEM mesh)");
-  command.add_flag("--reduced", choice.reduced, "solve the reduced model");
-  command
-      .add_option("--model", choice.model,
-                  "with --reduced: a saved model (MODEL.json) instead of precomputing one")
-      ->type_name("MODEL.json");
-  command.add_flag("--quiet", choice.quiet, "no progress on stderr");
-}
 
 bool full_or_reduced(const SolveChoice& choice, const char* command) {
   if (choice.full == choice.reduced)

@@ -3,12 +3,13 @@
 #include <fmt/format.h>
 
 #include <filesystem>
-#include <memory>
 
 #include "cli/commands.hpp"
 #include "common/peak_memory.hpp"
+#include "fem/problem.hpp"
 #include "model/model_file.hpp"
 #include "reduced/precompute.hpp"
+#include "reduced/reduced_model.hpp"
 #include "scene/scene_toml.hpp"
 
 namespace stvkc {
@@ -16,13 +17,6 @@ namespace stvkc {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct PrecomputeArgs {
-  std::string input, out;
-  int size = 0;  // 0: the scene's basis.size
-  int threads = 0;
-  bool quiet = false;
-};
 
 // -o names the model, NAME or NAME.json; write_model puts the payload beside it as NAME.bin.
 fs::path model_header(const std::string& out) {
@@ -37,7 +31,9 @@ fs::path model_header(const std::string& out) {
   return header;
 }
 
-int run_precompute(const PrecomputeArgs& a) {
+}  // namespace
+
+int cmd_precompute(const PrecomputeArgs& a) {
   const fs::path input = a.input;
   const fs::path out = model_header(a.out);
   ReducedModel m;
@@ -68,30 +64,6 @@ int run_precompute(const PrecomputeArgs& a) {
              out.string(), bin.string(), static_cast<double>(fs::file_size(bin)) / 1e6,
              static_cast<double>(peak_resident_bytes()) / 1e6);
   return 0;
-}
-
-}  // namespace
-
-Command add_precompute(CLI::App& parent) {
-  auto a = std::make_shared<PrecomputeArgs>();
-  CLI::App* c = parent.add_subcommand(
-      "precompute", "basis and coefficients into a model file, or cut a saved model to --size r");
-  c->add_option("INPUT", a->input, "the scene (.toml), or a model file (.json) to cut")
-      ->type_name("")
-      ->required();
-  c->add_option("-o", a->out, "the model to write: NAME or NAME.json (NAME.bin goes beside it)")
-      ->type_name("NAME")
-      ->required();
-  c->add_option("--size", a->size,
-                "r, the number of reduced coordinates (>= 1; default: the scene's basis.size)")
-      ->type_name("r")
-      ->check(whole_number(1))
-      ->default_str("");
-  c->add_option("--threads", a->threads, "worker threads of the coefficients (0: all cores)")
-      ->type_name("N")
-      ->check(whole_number(0));
-  c->add_flag("--quiet", a->quiet, "no progress on stderr");
-  return {c, [a] { return run_precompute(*a); }};
 }
 
 }  // namespace stvkc

@@ -2,8 +2,6 @@
 #include <fmt/format.h>
 #include <fmt/os.h>
 
-#include <memory>
-
 #include "cli/commands.hpp"
 #include "report/report.hpp"
 #include "report/report_plots.hpp"
@@ -11,18 +9,21 @@
 
 namespace stvkc {
 
-namespace {
+ReportArgs default_report_args() {
+  const ReportOptions o;
+  ReportArgs a;
+  a.sizes = o.sizes;
+  a.bases = o.bases;
+  a.projection_steps = o.projection_steps;
+  return a;
+}
 
-struct ReportArgs {
-  ReportOptions options;
-  std::string scene;
-  std::string out_dir;  // empty: out/report/<the scene's folder>
-  bool quiet = false, no_plots = false;
-};
-
-int report_command(ReportArgs& a) {
-  ReportOptions& o = a.options;
+int cmd_report(const ReportArgs& a) {
+  ReportOptions o;
   o.scene = a.scene;
+  o.sizes = a.sizes;
+  o.bases = a.bases;
+  o.projection_steps = a.projection_steps;
   o.progress = !a.quiet;
   const std::string stem = o.scene.parent_path().filename().string();
   o.out_dir =
@@ -56,39 +57,6 @@ int report_command(ReportArgs& a) {
   fmt::print("\nwrote:\n");
   for (const auto& p : written) fmt::print("  {}\n", p.string());
   return 0;
-}
-
-}  // namespace
-
-Command add_report(CLI::App& parent) {
-  auto a = std::make_shared<ReportArgs>();
-  ReportOptions& o = a->options;
-  CLI::App* c = parent.add_subcommand(
-      "report", "error against run time: full space vs generated solvers and baselines");
-  c->add_option("SCENE", a->scene, "the scene file (.toml)")->type_name("")->required();
-  // One comma-separated argument per option (allow_extra_args off), so "--sizes 5,10 SCENE"
-  // leaves the scene alone.
-  c->add_option("--sizes", o.sizes, "the sizes r to compare, comma-separated (each >= 1)")
-      ->type_name("r")
-      ->delimiter(',')
-      ->allow_extra_args(false)
-      ->check(whole_number(1));
-  c->add_option("--bases", o.bases,
-                "the bases to compare, comma-separated: lma (linear modes), md (modes and modal "
-                "derivatives)")
-      ->type_name("BASIS")
-      ->delimiter(',')
-      ->allow_extra_args(false)
-      ->check(CLI::IsMember({"lma", "md"}));
-  c->add_option("-o", a->out_dir, "the folder for the outputs (default: out/report/<scene folder>)")
-      ->type_name("DIR");
-  c->add_option("--projection-steps", o.projection_steps,
-                "steps the projection baseline is timed on (>= 1)")
-      ->type_name("N")
-      ->check(whole_number(1));
-  c->add_flag("--quiet", a->quiet, "no progress on stderr");
-  c->add_flag("--no-plots", a->no_plots, "no plots or animation, only the table and CSV");
-  return {c, [a] { return report_command(*a); }};
 }
 
 }  // namespace stvkc

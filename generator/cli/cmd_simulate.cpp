@@ -2,10 +2,11 @@
 // time integration over the scene's steps.
 #include <fmt/format.h>
 
-#include <memory>
 #include <optional>
 
 #include "cli/commands.hpp"
+#include "fem/problem.hpp"
+#include "reduced/reduced_model.hpp"
 #include "sim/full_newmark.hpp"
 #include "sim/reduced_simulation.hpp"
 #include "sim/trajectory_csv.hpp"
@@ -13,15 +14,7 @@
 
 namespace stvkc {
 
-namespace {
-
-struct SimulateArgs {
-  std::string scene, out, vtk_dir;
-  int vtk_every = 1;
-  SolveChoice choice;
-};
-
-int run_simulate(const SimulateArgs& a) {
+int cmd_simulate(const SimulateArgs& a) {
   const bool full = full_or_reduced(a.choice, "simulate");
   const Problem p = load_problem(a.scene);
   TrajectoryCsv csv(a.out, p.mesh().num_vertices(), p.mesh().dim);
@@ -61,24 +54,6 @@ int run_simulate(const SimulateArgs& a) {
   }
   if (vtk) vtk->finish();
   return 0;
-}
-
-}  // namespace
-
-Command add_simulate(CLI::App& parent) {
-  auto a = std::make_shared<SimulateArgs>();
-  CLI::App* c = parent.add_subcommand("simulate", "time integration over the scene's steps");
-  c->add_option("SCENE", a->scene, "the scene file (.toml)")->type_name("")->required();
-  add_solve_choice(*c, a->choice);
-  c->add_option("-o", a->out, "the trajectory CSV to write (a row per step)")
-      ->type_name("FILE")
-      ->required();
-  c->add_option("--vtk", a->vtk_dir, "also write a ParaView series (.pvd + .vtu) into DIR")
-      ->type_name("DIR");
-  c->add_option("--vtk-every", a->vtk_every, "with --vtk: a frame every N steps (>= 1)")
-      ->type_name("N")
-      ->check(whole_number(1));
-  return {c, [a] { return run_simulate(*a); }};
 }
 
 }  // namespace stvkc

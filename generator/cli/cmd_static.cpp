@@ -1,24 +1,16 @@
 // stvkc static SCENE --full|--reduced [-o u.csv]: equilibrium under the loads active at t = 0.
 #include <fmt/format.h>
 
-#include <memory>
-
 #include "cli/commands.hpp"
+#include "fem/problem.hpp"
+#include "reduced/reduced_model.hpp"
 #include "sim/reduced_simulation.hpp"
 #include "sim/static_solve.hpp"
 #include "sim/trajectory_csv.hpp"
 
 namespace stvkc {
 
-namespace {
-
-struct StaticArgs {
-  std::string scene;
-  std::string out = "u.csv";
-  SolveChoice choice;
-};
-
-int run_static(const StaticArgs& a) {
+int cmd_static(const StaticArgs& a) {
   const bool full = full_or_reduced(a.choice, "static");
   const Problem p = load_problem(a.scene);
   Eigen::VectorXd u;
@@ -43,18 +35,6 @@ int run_static(const StaticArgs& a) {
   fmt::print(stderr, "max |u| = {:.6g} m; wrote {}\n",
              u.reshaped(p.mesh().dim, p.mesh().num_vertices()).colwise().norm().maxCoeff(), a.out);
   return 0;
-}
-
-}  // namespace
-
-Command add_static(CLI::App& parent) {
-  auto a = std::make_shared<StaticArgs>();
-  CLI::App* c =
-      parent.add_subcommand("static", "static equilibrium under the loads active at t = 0");
-  c->add_option("SCENE", a->scene, "the scene file (.toml)")->type_name("")->required();
-  add_solve_choice(*c, a->choice);
-  c->add_option("-o", a->out, "the displacement CSV to write")->type_name("FILE");
-  return {c, [a] { return run_static(*a); }};
 }
 
 }  // namespace stvkc

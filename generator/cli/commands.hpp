@@ -1,15 +1,17 @@
 #pragma once
-// The subcommands of stvkc. Each one registers its options on the CLI11 app and hands back what
-// to run once the command line has parsed; main.cpp owns parsing, help, and the exit codes.
-#include <CLI/CLI.hpp>
-#include <functional>
+// The commands of stvkc: what each reads from the command line, and what runs it. main.cpp
+// declares the command line itself with CLI11 and owns help, errors and exit codes. CLI11 is
+// kept to that one translation unit, and Eigen out of it, since both are slow to compile and a
+// first build (scripts/demo.sh) waits for every file here.
 #include <string>
+#include <vector>
 
 #include "common/error.hpp"
-#include "fem/problem.hpp"
-#include "reduced/reduced_model.hpp"
 
 namespace stvkc {
+
+struct Problem;
+struct ReducedModel;
 
 // Bad usage CLI11 cannot see (options that conflict once their meaning is known): exit code 2
 // with the command's usage, like a parse error.
@@ -18,22 +20,6 @@ class UsageError : public Error {
   using Error::Error;
 };
 
-struct Command {
-  CLI::App* app = nullptr;
-  std::function<int()> run;  // called only after the command line parsed
-};
-
-Command add_modes(CLI::App& parent);
-Command add_precompute(CLI::App& parent);
-Command add_generate(CLI::App& parent);
-Command add_report(CLI::App& parent);
-Command add_static(CLI::App& parent);
-Command add_simulate(CLI::App& parent);
-
-// Checks a whole number >= min on the text as typed, before CLI11 converts it, so "2.5", "4x"
-// and "four" are refused with one message instead of being truncated or wrapped around.
-CLI::Validator whole_number(int min);
-
 // The options of a command that runs the full space or the reduced model (static, simulate).
 struct SolveChoice {
   bool full = false, reduced = false;
@@ -41,8 +27,54 @@ struct SolveChoice {
   bool quiet = false;
 };
 
-// Adds --full, --reduced, --model and --quiet to a command.
-void add_solve_choice(CLI::App& command, SolveChoice& choice);
+struct ModesArgs {
+  std::string scene;
+  int n = 10;
+};
+
+struct PrecomputeArgs {
+  std::string input, out;
+  int size = 0;     // 0: the scene's basis.size
+  int threads = 0;  // 0: all cores
+  bool quiet = false;
+};
+
+struct GenerateArgs {
+  std::string model, out_dir;
+  std::string form, scalar, name;  // empty: as the model file says
+};
+
+struct ReportArgs {
+  std::string scene;
+  std::string out_dir;  // empty: out/report/<the scene's folder>
+  std::vector<int> sizes;
+  std::vector<std::string> bases;
+  int projection_steps = 0;
+  bool quiet = false, no_plots = false;
+};
+
+// ReportOptions' defaults, so that the help shows what a run without the option uses.
+ReportArgs default_report_args();
+
+struct StaticArgs {
+  std::string scene;
+  std::string out = "u.csv";
+  SolveChoice choice;
+};
+
+struct SimulateArgs {
+  std::string scene, out;
+  std::string vtk_dir;  // empty: no ParaView series
+  int vtk_every = 1;
+  SolveChoice choice;
+};
+
+int cmd_modes(const ModesArgs& args);
+int cmd_precompute(const PrecomputeArgs& args);
+int cmd_generate(const GenerateArgs& args);
+int cmd_report(const ReportArgs& args);
+int cmd_static(const StaticArgs& args);
+int cmd_simulate(const SimulateArgs& args);
 
 // --full or --reduced, exactly one; true for --full.
 bool full_or_reduced(const SolveChoice& choice, const char* command);

@@ -1,4 +1,5 @@
-// stvkc: the command-line front end of the precompiler.
+// stvkc: the command-line front end of the precompiler. Every command's options are declared
+// here, the only file that includes CLI11 (a slow header); cmd_*.cpp do the work.
 //
 // Exit codes: 0 success (and --help, --version), 1 bad input (stvkc::Error: a scene, mesh or
 // model that cannot be used), 2 bad usage (the command line itself), 3 an internal error.
@@ -7,7 +8,8 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <cstring>
+#include <charconv>
+#include <functional>
 #include <memory>
 #include <new>
 #include <regex>
@@ -21,6 +23,171 @@ namespace {
 using namespace stvkc;
 
 constexpr int kBadUsage = 2;
+
+// Checks a whole number >= min on the text as typed, before CLI11 converts it, so "2.5", "4x"
+// and "four" are refused with one message instead of being truncated or wrapped around.
+CLI::Validator whole_number(int min) {
+  // No description: it would be appended to the type name in the help ("N:..."); each option's
+  // help text states its range instead.
+  return CLI::Validator(
+      [min](std::string& text) -> std::string {
+        int x = 0;
+        const char* end = text.data() + text.size();
+        const auto [last, ec] = std::from_chars(text.data(), end, x);
+        if (ec != std::errc() || last != end || x < min)
+          return fmt::format("needs a whole number >= {}, not '{}'", min, text);
+        return {};
+      },
+      "");
+}
+
+// A command: its options live in `args`, filled by the parse; `run` is called only after the
+// whole command line parsed.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+// Options are bound to a shared object the run closure keeps alive.
+template <typename Args>
+Command command(CLI::App& parent, const char* name, const char* description,
+                const std::shared_ptr<Args>& args, int (*run)(const Args&)) {
+  return {parent.add_subcommand(name, description), [args, run] { return run(*args); }};
+}
+
+void add_scene(CLI::App& c, std::string& scene) {
+  c.add_option("SCENE", scene, "the scene file (.toml)")->type_name("")->required();
+}
+
+void add_solve_choice(CLI::App& c, SolveChoice& choice) {
+  c.add_flag("--full", choice.full, "solve the full-space reference (the FEM mesh)");
+  c.add_flag("--reduced", choice.reduced, "solve the reduced model");
+  c.add_option("--model", choice.model,
+               "with --reduced: a saved model (MODEL.json) instead of precomputing one")
+      ->type_name("MODEL.json");
+  c.add_flag("--quiet", choice.quiet, "no progress on stderr");
+}
+
+Command add_modes(CLI::App& parent) {
+  auto a = std::make_shared<ModesArgs>();
+  Command c = command(parent, "modes", "natural frequencies (Hz) of the constrained linear model",
+                      a, cmd_modes);
+  add_scene(*c.app, a->scene);
+  c.app->add_option("-n", a->n, "how many of the lowest modes (>= 1)")
+      ->type_name("N")
+      ->check(whole_number(1));
+  return c;
+}
+
+Command add_precompute(CLI::App& parent) {
+  auto a = std::make_shared<PrecomputeArgs>();
+  Command c = command(parent, "precompute",
+                      "basis and coefficients into a model file, or cut a saved model to --size r",
+                      a, cmd_precompute);
+  c.app->add_option("INPUT", a->input, "the scene (.toml), or a model file (.json) to cut")
+      ->type_name("")
+      ->required();
+  c.app->add_option("-o", a->out, "the model to write: NAME or NAME.json (NAME.bin goes beside it)")
+      ->type_name("NAME")
+      ->required();
+  c.app
+      ->add_option("--size", a->size,
+                   "r, the number of reduced coordinates (>= 1; default: the scene's basis.size)")
+      ->type_name("r")
+      ->check(whole_number(1))
+      ->default_str("");
+  c.app->add_option("--threads", a->threads, "worker threads of the coefficients (0: all cores)")
+      ->type_name("N")
+      ->check(whole_number(0));
+  c.app->add_flag("--quiet", a->quiet, "no progress on stderr");
+  return c;
+}
+
+Command add_generate(CLI::App& parent) {
+  auto a = std::make_shared<GenerateArgs>();
+  Command c =
+      command(parent, "generate", "C++ source of a model (Jinja2 templates)", a, cmd_generate);
+  c.app->add_option("MODEL", a->model, "the model file (MODEL.json from stvkc precompute)")
+      ->type_name("")
+      ->required();
+  c.app->add_option("-o", a->out_dir, "the folder to write the source into")
+      ->type_name("DIR")
+      ->required();
+  // The renderer's choices, checked here so a typo is a usage error before Python starts.
+  c.app->add_option("--form", a->form, "the kernel form (default: the model's codegen.form)")
+      ->type_name("FORM")
+      ->check(CLI::IsMember({"auto", "unrolled", "table"}));
+  c.app->add_option("--scalar", a->scalar, "the scalar type (default: the model's codegen.scalar)")
+      ->type_name("SCALAR")
+      ->check(CLI::IsMember({"double", "float"}));
+  c.app
+      ->add_option("--name", a->name,
+                   "namespace stvk::models::NAME and file names (default: the model's name)")
+      ->type_name("NAME");
+  return c;
+}
+
+Command add_report(CLI::App& parent) {
+  auto a = std::make_shared<ReportArgs>(default_report_args());
+  Command c = command(parent, "report",
+                      "error against run time: full space vs generated solvers and baselines", a,
+                      cmd_report);
+  add_scene(*c.app, a->scene);
+  // One comma-separated argument per option (allow_extra_args off), so "--sizes 5,10 SCENE"
+  // leaves the scene alone.
+  c.app->add_option("--sizes", a->sizes, "the sizes r to compare, comma-separated (each >= 1)")
+      ->type_name("r")
+      ->delimiter(',')
+      ->allow_extra_args(false)
+      ->check(whole_number(1));
+  c.app
+      ->add_option("--bases", a->bases,
+                   "the bases to compare, comma-separated: lma (linear modes), md (modes and "
+                   "modal derivatives)")
+      ->type_name("BASIS")
+      ->delimiter(',')
+      ->allow_extra_args(false)
+      ->check(CLI::IsMember({"lma", "md"}));
+  c.app
+      ->add_option("-o", a->out_dir,
+                   "the folder for the outputs (default: out/report/<scene folder>)")
+      ->type_name("DIR");
+  c.app
+      ->add_option("--projection-steps", a->projection_steps,
+                   "steps the projection baseline is timed on (>= 1)")
+      ->type_name("N")
+      ->check(whole_number(1));
+  c.app->add_flag("--quiet", a->quiet, "no progress on stderr");
+  c.app->add_flag("--no-plots", a->no_plots, "no plots or animation, only the table and CSV");
+  return c;
+}
+
+Command add_static(CLI::App& parent) {
+  auto a = std::make_shared<StaticArgs>();
+  Command c = command(parent, "static", "static equilibrium under the loads active at t = 0", a,
+                      cmd_static);
+  add_scene(*c.app, a->scene);
+  add_solve_choice(*c.app, a->choice);
+  c.app->add_option("-o", a->out, "the displacement CSV to write")->type_name("FILE");
+  return c;
+}
+
+Command add_simulate(CLI::App& parent) {
+  auto a = std::make_shared<SimulateArgs>();
+  Command c =
+      command(parent, "simulate", "time integration over the scene's steps", a, cmd_simulate);
+  add_scene(*c.app, a->scene);
+  add_solve_choice(*c.app, a->choice);
+  c.app->add_option("-o", a->out, "the trajectory CSV to write (a row per step)")
+      ->type_name("FILE")
+      ->required();
+  c.app->add_option("--vtk", a->vtk_dir, "also write a ParaView series (.pvd + .vtu) into DIR")
+      ->type_name("DIR");
+  c.app->add_option("--vtk-every", a->vtk_every, "with --vtk: a frame every N steps (>= 1)")
+      ->type_name("N")
+      ->check(whole_number(1));
+  return c;
+}
 
 std::string command_list(const std::vector<Command>& commands) {
   std::string names;
@@ -83,15 +250,12 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("stvkc ") + STVKC_VERSION,
                        "print the version and exit");
   app.require_subcommand(1);
-  app.footer(
-      "Run 'stvkc COMMAND --help' for the options of one command; the README documents "
-      "them all.");
 
   const std::vector<Command> commands = {add_modes(app),  add_precompute(app), add_generate(app),
                                          add_report(app), add_static(app),     add_simulate(app)};
 
   for (const Command& c : commands) c.app->group("Commands");
-  // After the commands, which would inherit it.
+  // Set after the commands, which would inherit it: their help ends with their options.
   app.footer(
       "Run 'stvkc COMMAND --help' for the options of one command; the README documents them "
       "all.");
@@ -120,9 +284,6 @@ int main(int argc, char** argv) {
     app.parse(reversed);
   } catch (const CLI::CallForHelp&) {
     fmt::print("{}", app.help());
-    return 0;
-  } catch (const CLI::CallForAllHelp&) {
-    fmt::print("{}", app.help("", CLI::AppFormatMode::All));
     return 0;
   } catch (const CLI::CallForVersion& e) {
     fmt::print("{}\n", e.what());
