@@ -270,6 +270,7 @@ TEST_F(Cli, BadUsageExitsWithTwo) {
       {"modes " + scene + " " + scene, "unexpected argument"},
       {"generate m.json -o " + quote(dir_) + " --form fast", "--form: fast not in"},
       {"report " + scene + " --bases lma,pca", "--bases: pca not in"},
+      {"modes " + scene + " -n 3 -n 4", "option -n is given more than once"},
       {"precompute " + scene + " -o " + quote(dir_ / "m.bin"), "-o names the model"},
   };
   for (const Case& c : cases) {

@@ -212,6 +212,11 @@ std::string parse_error_message(const CLI::ParseError& e, const CLI::App& app) {
   std::cmatch m;
   const char* what = e.what();
   if (std::regex_match(what, m, missing)) return fmt::format("option {} needs a value", m[1].str());
+  // ArgumentMismatch::AtMost: a one-value option given twice; refused rather than the last one
+  // silently winning, since a command line that says two things is more likely a mistake.
+  static const std::regex repeated(R"(^(\S+): At Most 1 required but received \d+$)");
+  if (std::regex_match(what, m, repeated))
+    return fmt::format("option {} is given more than once", m[1].str());
   return what;
 }
 
