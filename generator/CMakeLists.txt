@@ -59,6 +59,6 @@ set(STVKC_STAGES ${STVKC_STAGES} PARENT_SCOPE)
 file(GLOB STVKC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(stvkc ${STVKC_CLI_SOURCES})
 target_include_directories(stvkc PRIVATE ${STVKC_STAGE_INCLUDE_cli})
-target_link_libraries(stvkc PRIVATE stvkc_report stvkc_sim stvkc_model stvkc_basis)
+target_link_libraries(stvkc PRIVATE stvkc_report stvkc_sim stvkc_model stvkc_basis CLI11::CLI11)
 
 set_target_properties(stvkc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -8,15 +8,8 @@
 
 namespace stvkc {
 
-int cmd_generate(const std::vector<std::string>& argv) {
-  const Args args(argv, {"-o", "--form", "--scalar", "--name"}, {});
-  if (args.positional().size() != 1)
-    throw UsageError("'generate' takes one model file (MODEL.json from stvkc precompute)");
-  const auto out = args.value("-o");
-  if (!out) throw UsageError("'generate' needs -o DIR");
-  RenderRequest request{args.positional()[0], *out, args.value("--form").value_or(""),
-                        args.value("--scalar").value_or(""), args.value("--name").value_or("")};
-  const ProcessResult r = run_renderer(request);
+int cmd_generate(const GenerateArgs& o) {
+  const ProcessResult r = run_renderer({o.model, o.out_dir, o.form, o.scalar, o.name});
   std::fputs(r.out.c_str(), stdout);
   std::fputs(r.err.c_str(), stderr);
   return r.exit_code;

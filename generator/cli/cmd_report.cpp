@@ -2,8 +2,6 @@
 #include <fmt/format.h>
 #include <fmt/os.h>
 
-#include <sstream>
-
 #include "cli/commands.hpp"
 #include "report/report.hpp"
 #include "report/report_plots.hpp"
@@ -11,48 +9,25 @@
 
 namespace stvkc {
 
-namespace {
-
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
+ReportArgs default_report_args() {
+  const ReportOptions o;
+  ReportArgs a;
+  a.sizes = o.sizes;
+  a.bases = o.bases;
+  a.projection_steps = o.projection_steps;
+  return a;
 }
 
-}  // namespace
-
-int cmd_report(const std::vector<std::string>& argv) {
-  const Args args(argv, {"-o", "--sizes", "--bases", "--projection-steps"},
-                  {"--quiet", "--no-plots"});
+int cmd_report(const ReportArgs& a) {
   ReportOptions o;
-  o.scene = scene_argument(args, "report");
-  if (auto sizes = args.value("--sizes")) {
-    o.sizes.clear();
-    for (const auto& s : split(*sizes)) {
-      size_t used = 0;
-      int r = 0;
-      try {
-        r = std::stoi(s, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != s.size() || r < 1)
-        throw UsageError(
-            fmt::format("--sizes takes whole numbers >= 1 separated by commas, not '{}'", s));
-      o.sizes.push_back(r);
-    }
-  }
-  if (auto bases = args.value("--bases")) o.bases = split(*bases);
-  for (const auto& b : o.bases)
-    if (b != "lma" && b != "md")
-      throw UsageError(fmt::format("--bases takes lma and/or md, not '{}'", b));
-  o.projection_steps = args.int_value("--projection-steps", o.projection_steps);
-  o.progress = !args.flag("--quiet");
+  o.scene = a.scene;
+  o.sizes = a.sizes;
+  o.bases = a.bases;
+  o.projection_steps = a.projection_steps;
+  o.progress = !a.quiet;
   const std::string stem = o.scene.parent_path().filename().string();
   o.out_dir =
-      args.value("-o").value_or(fmt::format("out/report/{}", stem.empty() ? "scene" : stem));
+      a.out_dir.empty() ? fmt::format("out/report/{}", stem.empty() ? "scene" : stem) : a.out_dir;
   std::filesystem::create_directories(o.out_dir);
 
   const ReportResult res = run_report(o);
@@ -65,7 +40,7 @@ int cmd_report(const std::vector<std::string>& argv) {
   }
   written.push_back(o.out_dir / "report.csv");
   std::vector<std::filesystem::path> plots;
-  if (!args.flag("--no-plots")) plots = write_plots(res, o.out_dir);
+  if (!a.no_plots) plots = write_plots(res, o.out_dir);
   {
     auto md = fmt::output_file((o.out_dir / "report.md").string());
     md.print(
