@@ -3,7 +3,6 @@
 StrictUndefined turns a template typo into an error; trim_blocks/lstrip_blocks keep tags off the
 emitted lines; keep_trailing_newline keeps every file ending in a newline.
 """
-import os
 
 WIDTH = 100  # the repository's clang-format column limit
 
@@ -18,16 +17,6 @@ def _import_jinja2():
             f"(apt-get install python3-jinja2 or pip install jinja2) or configure CMake with "
             f"-DPython3_EXECUTABLE=<a python3 that has it>") from None
     return jinja2
-
-
-def default_templates_dir():
-    """share/stvkc/templates beside share/stvkc/render/ of an install, else templates/ of the
-    source tree (this file is generator/render/emit.py)."""
-    here = os.path.dirname(os.path.abspath(__file__))
-    installed = os.path.normpath(os.path.join(here, "..", "templates"))
-    if os.path.isfile(os.path.join(installed, "model.hpp.j2")):
-        return installed
-    return os.path.normpath(os.path.join(here, "..", "..", "templates"))
 
 
 def environment(templates_dir):
