@@ -16,7 +16,7 @@ import re
 import sys
 import tomllib
 
-from . import context, emit, forms, literals, model_file
+from . import context, data_files, emit, forms, literals, model_file
 
 
 def default_templates_dir():
@@ -30,15 +30,7 @@ def default_templates_dir():
 
 
 def _scene_defaults_file():
-    """scene_defaults.inc: a copy beside this file in an install, else generator/scene/ of the
-    source tree."""
-    here = os.path.dirname(os.path.abspath(__file__))
-    for candidate in (os.path.join(here, "scene_defaults.inc"),
-                      os.path.join(here, "..", "..", "scene", "scene_defaults.inc")):
-        if os.path.isfile(candidate):
-            return os.path.normpath(candidate)
-    raise SystemExit(f"stvkc_render: error: scene_defaults.inc is neither in {here} nor in the "
-                     f"source tree's generator/scene; reinstall stvkc")
+    return data_files.find("scene_defaults.inc", "scene")
 
 
 def read_scene_defaults(path):

@@ -11,6 +11,8 @@ import re
 import struct
 from dataclasses import dataclass, field
 
+from . import data_files
+
 FORMAT = "stvkc-model"
 FORMAT_VERSION = 1
 ALIGN = 64
@@ -20,15 +22,7 @@ _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
 
 def _keyword_file():
-    """cxx_keywords.inc: a copy beside this file in an install, else generator/common/ of the
-    source tree (this file is generator/render/stvkc_render/model_file.py)."""
-    here = os.path.dirname(os.path.abspath(__file__))
-    for candidate in (os.path.join(here, "cxx_keywords.inc"),
-                      os.path.join(here, "..", "..", "common", "cxx_keywords.inc")):
-        if os.path.isfile(candidate):
-            return os.path.normpath(candidate)
-    raise SystemExit(f"stvkc_render: error: cxx_keywords.inc is neither in {here} nor in the "
-                     f"source tree's generator/common; reinstall stvkc")
+    return data_files.find("cxx_keywords.inc", "common")
 
 
 def _read_keywords(path):
