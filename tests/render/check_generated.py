@@ -230,6 +230,8 @@ def compile_and_compare(cxx, args, work, src, cpps, variants):
             obj, err = compile_(cpp, arch_flags, f"model{i}_{arch}")
             if err:
                 bad.append(f"{build}: {err}")
+            else:
+                bad += merged_symbols(build, cpp, obj)
             objs.append(obj)
         if None in objs:
             continue
@@ -248,6 +250,22 @@ def compile_and_compare(cxx, args, work, src, cpps, variants):
             continue
         bad += compare(build, variants, run.stdout)
     return bad
+
+
+def merged_symbols(build, cpp, obj):
+    """A generated .cpp may be compiled for other vector options than the rest of a program, so
+    its object defines no weak symbol (an inline function or a template instantiation of external
+    linkage) that the linker could merge with another translation unit's copy: only the model's
+    own functions. `nm -P` prints name, type, value, size; W, V and u are the weak kinds."""
+    proc = subprocess.run(["nm", "-P", "--defined-only", obj], capture_output=True, text=True)
+    if proc.returncode != 0:
+        return [f"{build}: nm {obj} failed: {proc.stderr}"]
+    weak = [line.split()[0] for line in proc.stdout.splitlines()
+            if len(line.split()) > 1 and line.split()[1] in ("W", "V", "u")]
+    if weak:
+        return [f"{build}: {os.path.basename(cpp)} defines weak symbols that another translation "
+                f"unit's copy could replace at link time: {' '.join(weak[:5])}"]
+    return []
 
 
 def leave_out_checks(variants):
