@@ -164,7 +164,17 @@ class ModelReader {
     std::ifstream in(header);
     if (!in) fail("{}: cannot read the model file", file_);
     try {
-      j_ = Json::parse(in);
+      // A container that starts at parser depth d nests d + 1 deep (the root object is 1).
+      const Json::parser_callback_t depth_limit = [this](int depth, Json::parse_event_t event,
+                                                         Json&) {
+        const bool opens =
+            event == Json::parse_event_t::object_start || event == Json::parse_event_t::array_start;
+        if (opens && depth + 1 > kMaxHeaderDepth)
+          fail("{}: the header nests deeper than {} levels; it is not a model header", file_,
+               kMaxHeaderDepth);
+        return true;
+      };
+      j_ = Json::parse(in, depth_limit);
     } catch (const nlohmann::json::parse_error& e) {
       fail("{}: not a valid model header (JSON error at byte {}); re-run stvkc precompute", file_,
            e.byte);

@@ -10,6 +10,9 @@ namespace stvkc {
 inline constexpr int kModelFormatVersion = 1;
 // The largest r either reader takes (C4 alone holds ~1.3e11 numbers at r = 1000).
 inline constexpr int kMaxReducedSize = 1000;
+// A model header nests four levels deep; deeper JSON is refused while it is parsed, before it is
+// built (the renderer's reader has the same limit).
+inline constexpr int kMaxHeaderDepth = 64;
 
 // Writes header.json and, beside it, the payload named after it (header "x.json" → "x.bin").
 void write_model(const ReducedModel& model, const std::filesystem::path& header);

@@ -309,6 +309,13 @@ def cases():
     refuse("json", "trailing garbage", raw(lambda t: (t + " x").encode()))
     refuse("json", "not an object", raw(lambda t: b"[1, 2]"))
     accept("json", "UTF-8 byte order mark", raw(bom))
+    # Depth: an extra top-level key holding nested arrays takes the header to `levels` (the root
+    # object is level 1); the limit is 64, and far past the Python recursion limit is refused too.
+    for levels, verdict in ((63, ACCEPT), (64, ACCEPT), (65, REFUSE), (100, REFUSE),
+                            (100_000, REFUSE)):
+        nested = "[" * (levels - 1) + "]" * (levels - 1)
+        edit = raw(lambda t, n=nested: t.replace("{", '{"deep": ' + n + ", ", 1).encode())
+        c.append(("depth", f"{levels} levels under an extra key", edit, verdict))
     accept("json", "duplicate key, the last wins", raw(duplicate_dim))
     refuse("format", "format missing", del_key("format"))
     refuse("format", "another format", set_key("format", "something-else"))

@@ -17,6 +17,7 @@ FORMAT = "stvkc-model"
 FORMAT_VERSION = 1
 ALIGN = 64
 MAX_R = 1000  # as the C++ reader: C4 alone holds ~1.3e11 numbers at r = 1000
+MAX_DEPTH = 64  # as the C++ reader (kMaxHeaderDepth): a model header nests four levels deep
 INT32 = (-2**31, 2**31 - 1)  # the integer keys the C++ reader stores as int
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
@@ -199,10 +200,26 @@ def _parse_header(path):
                        parse_int=_json_int)
     except json.JSONDecodeError as e:
         _fail(f"{path}:{e.lineno}:{e.colno}", f"not valid JSON ({e.msg})")
-    except (ValueError, RecursionError) as e:
+    except RecursionError:
+        _fail(path, f"the header nests deeper than {MAX_DEPTH} levels; it is not a model header")
+    except ValueError as e:
         _fail(path, f"not a valid model header ({e}); regenerate the model")
+    if _depth(h) > MAX_DEPTH:
+        _fail(path, f"the header nests deeper than {MAX_DEPTH} levels; it is not a model header")
     _check_strings(path, h)
     return h
+
+
+def _depth(value):
+    """How deeply `value` nests, counted as nlohmann::json's parser does (the top-level object or
+    array is depth 1); iterative, so a deep header cannot exhaust the stack here."""
+    deepest, stack = 0, [(value, 1)]
+    while stack:
+        v, d = stack.pop()
+        if isinstance(v, (dict, list)):
+            deepest = max(deepest, d)
+            stack.extend((c, d + 1) for c in (v.values() if isinstance(v, dict) else v))
+    return deepest
 
 
 def load(path):
