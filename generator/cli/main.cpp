@@ -262,8 +262,8 @@ int main(int argc, char** argv) {
   for (const Command& c : commands) c.app->group("Commands");
   // Set after the commands, which would inherit it: their help ends with their options.
   app.footer(
-      "Run 'stvkc COMMAND --help' for the options of one command; the README documents them "
-      "all.");
+      "Run 'stvkc COMMAND --help' for the options of one command; docs/commands.md documents "
+      "them all.");
 
   // The first word that is not an option names the command (the top level has only flags).
   // CLI11 would report an unknown one as "a subcommand is required"; say what it is instead.
