@@ -19,6 +19,15 @@ void gnuplot(const fs::path& script) {
   if (r.exit_code != 0) fail("gnuplot failed on {}:\n{}", script.string(), r.err);
 }
 
+// `text` as a gnuplot single-quoted string (a quote is doubled), to be shown as written: every
+// title, key and label that holds a scene's name, a label or a path is followed by noenhanced,
+// so that _ ^ { } @ & are not read as markup (an underscore in a name became a subscript).
+std::string quoted(const std::string& text) {
+  std::string out = "'";
+  for (const char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
+}
+
 std::string basis_title(const std::string& b) {
   return b == "lma" ? "linear modes" : b == "md" ? "modes + modal derivatives" : b;
 }
@@ -28,10 +37,10 @@ void plot_twice(const fs::path& dir, const std::string& stem, const std::string&
                 const char* size_svg, const char* size_png) {
   const fs::path script = dir / (stem + ".gp");
   auto out = fmt::output_file(script.string());
-  out.print("set terminal svg size {} dynamic background '#ffffff'\nset output '{}.svg'\n{}\n",
-            size_svg, (dir / stem).string(), body);
-  out.print("set terminal pngcairo size {}\nset output '{}.png'\nreplot\n", size_png,
-            (dir / stem).string());
+  out.print("set terminal svg size {} dynamic background '#ffffff'\nset output {}\n{}\n", size_svg,
+            quoted((dir / stem).string() + ".svg"), body);
+  out.print("set terminal pngcairo size {}\nset output {}\nreplot\n", size_png,
+            quoted((dir / stem).string() + ".png"));
   out.close();
   gnuplot(script);
 }
@@ -65,7 +74,7 @@ std::vector<fs::path> write_plots(const ReportResult& res, const fs::path& dir) 
     }
     data.close();
     std::string body = fmt::format(
-        "set title 'stvkc report: {} — trajectory error against time per step'\n"
+        "set title {} noenhanced\n"
         "set logscale xy\nset xlabel 'time per step (µs, generated solver)'\n"
         "set ylabel 'max_t |u - u_{{full}}| / max_t |u_{{full}}|'\nset grid\n"
         "set key center right box opaque\nset yrange [:{}]\n"
@@ -73,13 +82,16 @@ std::vector<fs::path> write_plots(const ReportResult& res, const fs::path& dir) 
         "set label 'full space: {:.0f} µs/step' at {},graph 0.05 right offset -1,0 tc rgb "
         "'#555555'\n"
         "set xrange [:{}]\n",
-        res.scene_name, 4 * max_error, full_us, full_us, full_us, full_us, full_us * 2);
+        quoted(fmt::format("stvkc report: {} — trajectory error against time per step",
+                           res.scene_name)),
+        4 * max_error, full_us, full_us, full_us, full_us, full_us * 2);
     body += "plot ";
     for (size_t i = 0; i < order.size(); ++i)
       body += fmt::format(
-          "{}'{}' index {} using 1:2 with linespoints lw 2 pt 7 title '{}', '' index {} using "
-          "1:2:(sprintf('r=%d',$3)) with labels offset 0,1 notitle",
-          i ? ", " : "", (dir / "error_vs_time.dat").string(), i, basis_title(order[i]), i);
+          "{}{} index {} using 1:2 with linespoints lw 2 pt 7 title {} noenhanced, '' index {} "
+          "using 1:2:(sprintf('r=%d',$3)) with labels offset 0,1 notitle",
+          i ? ", " : "", quoted((dir / "error_vs_time.dat").string()), i,
+          quoted(basis_title(order[i])), i);
     plot_twice(dir, "error_vs_time", body, "900,600", "900,600");
     written.push_back(dir / "error_vs_time.svg");
     written.push_back(dir / "error_vs_time.png");
@@ -95,14 +107,16 @@ std::vector<fs::path> write_plots(const ReportResult& res, const fs::path& dir) 
     }
     data.close();
     std::string body = fmt::format(
-        "set title 'stvkc report: {} — vertex {} ({}-displacement) over time'\n"
+        "set title {} noenhanced\n"
         "set xlabel 'time (s)'\nset ylabel 'displacement (m)'\nset grid\nset key bottom "
         "right\nplot ",
-        res.scene_name, res.tracked_vertex, res.tracked_component == 0 ? "x" : "y");
+        quoted(fmt::format("stvkc report: {} — vertex {} ({}-displacement) over time",
+                           res.scene_name, res.tracked_vertex,
+                           res.tracked_component == 0 ? "x" : "y")));
     for (size_t i = 0; i < res.tracked.size(); ++i)
-      body += fmt::format("{}'{}' using 1:{} with lines lw {} title '{}'", i ? ", " : "",
-                          (dir / "tracked_vertex.dat").string(), i + 2, i == 0 ? 3 : 1.5,
-                          res.tracked[i].label);
+      body += fmt::format("{}{} using 1:{} with lines lw {} title {} noenhanced", i ? ", " : "",
+                          quoted((dir / "tracked_vertex.dat").string()), i + 2, i == 0 ? 3 : 1.5,
+                          quoted(res.tracked[i].label));
     plot_twice(dir, "tracked_vertex", body, "900,500", "900,500");
     written.push_back(dir / "tracked_vertex.svg");
     written.push_back(dir / "tracked_vertex.png");
@@ -138,16 +152,16 @@ std::vector<fs::path> write_plots(const ReportResult& res, const fs::path& dir) 
     const double pad = 0.05 * std::max(xmax - xmin, ymax - ymin);
     const fs::path script = dir / "animation.gp";
     auto out = fmt::output_file(script.string());
-    out.print("set terminal gif animate delay 6 size 1200,440\nset output '{}'\n",
-              (dir / "animation.gif").string());
+    out.print("set terminal gif animate delay 6 size 1200,440\nset output {}\n",
+              quoted((dir / "animation.gif").string()));
     out.print("set xrange [{}:{}]\nset yrange [{}:{}]\nset size ratio -1\nunset key\n", xmin - pad,
               xmax + pad, ymin - pad, ymax + pad);
     for (size_t f = 0; f < res.frame_steps.size(); ++f) {
       out.print("set multiplot layout 1,2 title 't = {:.3f} s'\n", res.frame_steps[f] * res.dt);
-      out.print("set title 'full space'\nplot '{}' index {} with lines lc rgb '#1f4e9a'\n",
-                frames.string(), 2 * f);
-      out.print("set title '{}'\nplot '{}' index {} with lines lc rgb '#b3261e'\n",
-                res.reduced_label, frames.string(), 2 * f + 1);
+      out.print("set title 'full space'\nplot {} index {} with lines lc rgb '#1f4e9a'\n",
+                quoted(frames.string()), 2 * f);
+      out.print("set title {} noenhanced\nplot {} index {} with lines lc rgb '#b3261e'\n",
+                quoted(res.reduced_label), quoted(frames.string()), 2 * f + 1);
       out.print("unset multiplot\n");
     }
     out.close();

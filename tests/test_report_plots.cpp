@@ -1,0 +1,79 @@
+// The report's pictures show names, labels and paths as written: gnuplot's enhanced text would
+// turn "hidden_cook" into "hidden" with a subscript, and a quote in the output folder would end
+// the script's string. write_plots on a small hand-made result, the SVG text read back.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "report/report_plots.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+stvkc::ReportResult small_result(const std::string& name, const std::string& label) {
+  stvkc::ReportResult res;
+  res.scene_name = name;
+  res.steps = 2;
+  res.dt = 0.5;
+  res.tracked_vertex = 2;
+  stvkc::ReportRow full;
+  full.method = "full space";
+  full.step_us = 100;
+  res.rows.push_back(full);
+  for (int r : {5, 10}) {
+    stvkc::ReportRow row;
+    row.method = "generated (table)";
+    row.basis = label;
+    row.r = r;
+    row.step_us = 0.1 * r;
+    row.trajectory_error = 1.0 / r;
+    res.rows.push_back(row);
+  }
+  res.tracked.push_back({"full space", {0.0, -0.1, -0.2}});
+  res.tracked.push_back({label + ", r = 10", {0.0, -0.1, -0.19}});
+  // One triangle, two frames: the animation's titles too.
+  res.rest.resize(2, 3);
+  res.rest << 0, 1, 0, 0, 0, 1;
+  res.elements.resize(3, 1);
+  res.elements << 0, 1, 2;
+  res.frame_steps = {0, 2};
+  for (int f = 0; f < 2; ++f) {
+    res.frames_full.push_back(Eigen::VectorXd::Constant(6, 0.01 * f));
+    res.frames_reduced.push_back(Eigen::VectorXd::Constant(6, 0.01 * f));
+  }
+  res.reduced_label = label + ", r = 10";
+  return res;
+}
+
+TEST(ReportPlots, NamesLabelsAndPathsAreDrawnAsWritten) {
+  const std::string name = "hidden_cook^2{x}@y";
+  const std::string label = "my_basis^{k}@'v'";
+  const fs::path dir = fs::temp_directory_path() / "stvkc_plots_a'b@c_d";
+  fs::remove_all(dir);
+  const auto written = stvkc::write_plots(small_result(name, label), dir);
+  ASSERT_EQ(written.size(), 5u);
+  for (const fs::path& f : written) EXPECT_TRUE(fs::exists(f)) << f;
+  const std::string errors = read(dir / "error_vs_time.svg");
+  const std::string tracked = read(dir / "tracked_vertex.svg");
+  // The title, the key entries and the curve labels, each in one piece of text.
+  EXPECT_NE(errors.find("stvkc report: " + name + " —"), std::string::npos);
+  EXPECT_NE(errors.find(label), std::string::npos);
+  EXPECT_NE(tracked.find("stvkc report: " + name + " —"), std::string::npos);
+  EXPECT_NE(tracked.find(label + ", r = 10"), std::string::npos);
+  // The intended markup stays: u_{full} in the error axis label is a subscript.
+  EXPECT_EQ(errors.find("u_{full}"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+}  // namespace
