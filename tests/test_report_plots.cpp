@@ -3,10 +3,13 @@
 // the script's string. write_plots on a small hand-made result, the SVG text read back.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "report/report_plots.hpp"
 
@@ -73,6 +76,41 @@ TEST(ReportPlots, NamesLabelsAndPathsAreDrawnAsWritten) {
   EXPECT_NE(tracked.find(label + ", r = 10"), std::string::npos);
   // The intended markup stays: u_{full} in the error axis label is a subscript.
   EXPECT_EQ(errors.find("u_{full}"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// The labels block of error_vs_time.dat (its last block): the "r=k" texts drawn.
+std::vector<std::string> drawn_labels(const fs::path& dat) {
+  std::ifstream in(dat);
+  std::vector<std::string> texts;
+  bool in_labels = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line == "# labels") in_labels = true;
+    if (!in_labels || line.empty() || line[0] == '#') continue;
+    texts.push_back(line.substr(line.rfind(' ') + 1));
+  }
+  return texts;
+}
+
+TEST(ReportPlots, CloseLabelsOfOneSizeAreDrawnOnce) {
+  // Two bases at r = 5 and 10 (same step times, as in a report): at r = 5 the errors agree to
+  // 2 % (one label), at r = 10 they are two decades apart (a label each).
+  stvkc::ReportResult res = small_result("cook", "md");
+  for (auto [r, error] : {std::pair{5, 0.204}, std::pair{10, 0.001}}) {
+    stvkc::ReportRow row;
+    row.method = "generated (table)";
+    row.basis = "lma";
+    row.r = r;
+    row.step_us = 0.1 * r;
+    row.trajectory_error = error;
+    res.rows.push_back(row);
+  }
+  const fs::path dir = fs::temp_directory_path() / "stvkc_plots_labels";
+  fs::remove_all(dir);
+  stvkc::write_plots(res, dir);
+  const std::vector<std::string> labels = drawn_labels(dir / "error_vs_time.dat");
+  EXPECT_EQ(std::count(labels.begin(), labels.end(), "r=5"), 1);
+  EXPECT_EQ(std::count(labels.begin(), labels.end(), "r=10"), 2);
   fs::remove_all(dir);
 }
 

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <fmt/os.h>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 
 #include "common/error.hpp"
@@ -26,6 +28,28 @@ std::string quoted(const std::string& text) {
   std::string out = "'";
   for (const char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
   return out + "'";
+}
+
+struct PointLabel {
+  double x, y;
+  std::string text;
+};
+
+// The "r = k" labels of the error plot, with a label left out where one with the same text is
+// already drawn closer than its own size (two bases at one r whose errors nearly agree drew two
+// "r=5" on top of each other). Closeness is measured on the log-log axes as fractions of their
+// spans: about a label's width across and its height up.
+std::vector<PointLabel> separated_labels(const std::vector<PointLabel>& labels, double x_decades,
+                                         double y_decades) {
+  std::vector<PointLabel> kept;
+  for (const PointLabel& l : labels) {
+    const bool covered = std::any_of(kept.begin(), kept.end(), [&](const PointLabel& k) {
+      return k.text == l.text && std::abs(std::log10(k.x) - std::log10(l.x)) < 0.08 * x_decades &&
+             std::abs(std::log10(k.y) - std::log10(l.y)) < 0.05 * y_decades;
+    });
+    if (!covered) kept.push_back(l);
+  }
+  return kept;
 }
 
 std::string basis_title(const std::string& b) {
@@ -66,12 +90,33 @@ std::vector<fs::path> write_plots(const ReportResult& res, const fs::path& dir) 
     for (const ReportRow* row : by_basis[b]) max_error = std::max(max_error, row->trajectory_error);
   {
     auto data = fmt::output_file((dir / "error_vs_time.dat").string());
+    std::vector<PointLabel> labels;
     for (const auto& b : order) {
       data.print("# {}\n", basis_title(b));
-      for (const ReportRow* row : by_basis[b])
-        data.print("{} {} {}\n", row->step_us, std::max(row->trajectory_error, 1e-16), row->r);
+      for (const ReportRow* row : by_basis[b]) {
+        const double error = std::max(row->trajectory_error, 1e-16);
+        data.print("{} {}\n", row->step_us, error);
+        labels.push_back({row->step_us, error, fmt::format("r={}", row->r)});
+      }
       data.print("\n\n");
     }
+    // The last block: the labels, as separated_labels leaves them.
+    data.print("# labels\n");
+    // The spans of the axes in decades (at least one): the x axis runs to twice the full-space
+    // step, the y axis to four times the largest error.
+    double x_lo = 2 * full_us, x_hi = 2 * full_us, y_lo = 4 * max_error;
+    for (const PointLabel& l : labels) {
+      x_lo = std::min(x_lo, l.x);
+      x_hi = std::max(x_hi, l.x);
+      y_lo = std::min(y_lo, l.y);
+    }
+    const auto decades = [](double lo, double hi) {
+      const double d = std::log10(hi / lo);
+      return std::isfinite(d) && d > 1 ? d : 1.0;
+    };
+    const double x_decades = decades(x_lo, x_hi), y_decades = decades(y_lo, 4 * max_error);
+    for (const PointLabel& l : separated_labels(labels, x_decades, y_decades))
+      data.print("{} {} {}\n", l.x, l.y, l.text);
     data.close();
     std::string body = fmt::format(
         "set title {} noenhanced\n"
@@ -87,11 +132,12 @@ std::vector<fs::path> write_plots(const ReportResult& res, const fs::path& dir) 
         4 * max_error, full_us, full_us, full_us, full_us, full_us * 2);
     body += "plot ";
     for (size_t i = 0; i < order.size(); ++i)
-      body += fmt::format(
-          "{}{} index {} using 1:2 with linespoints lw 2 pt 7 title {} noenhanced, '' index {} "
-          "using 1:2:(sprintf('r=%d',$3)) with labels offset 0,1 notitle",
-          i ? ", " : "", quoted((dir / "error_vs_time.dat").string()), i,
-          quoted(basis_title(order[i])), i);
+      body += fmt::format("{}{} index {} using 1:2 with linespoints lw 2 pt 7 title {} noenhanced",
+                          i ? ", " : "", quoted((dir / "error_vs_time.dat").string()), i,
+                          quoted(basis_title(order[i])));
+    body += fmt::format("{}{} index {} using 1:2:3 with labels offset 0,1 notitle",
+                        order.empty() ? "" : ", ", quoted((dir / "error_vs_time.dat").string()),
+                        order.size());
     plot_twice(dir, "error_vs_time", body, "900,600", "900,600");
     written.push_back(dir / "error_vs_time.svg");
     written.push_back(dir / "error_vs_time.png");
