@@ -65,7 +65,7 @@ TEST(ReportPlots, NamesLabelsAndPathsAreDrawnAsWritten) {
   const fs::path dir = fs::temp_directory_path() / "stvkc_plots_a'b@c_d";
   fs::remove_all(dir);
   const auto written = stvkc::write_plots(small_result(name, label), dir);
-  ASSERT_EQ(written.size(), 5u);
+  ASSERT_EQ(written.size(), 6u);
   for (const fs::path& f : written) EXPECT_TRUE(fs::exists(f)) << f;
   const std::string errors = read(dir / "error_vs_time.svg");
   const std::string tracked = read(dir / "tracked_vertex.svg");
@@ -76,6 +76,22 @@ TEST(ReportPlots, NamesLabelsAndPathsAreDrawnAsWritten) {
   EXPECT_NE(tracked.find(label + ", r = 10"), std::string::npos);
   // The intended markup stays: u_{full} in the error axis label is a subscript.
   EXPECT_EQ(errors.find("u_{full}"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(ReportPlots, SmallDisplacementsAreMagnifiedAndSaySo) {
+  // The frames move 0.014 on a body of size 1 (1.4 %): magnified 5 times (to 7 %), and the factor
+  // is in every frame's title and in the picture of the largest displacement.
+  const fs::path dir = fs::temp_directory_path() / "stvkc_plots_scale";
+  fs::remove_all(dir);
+  const auto written = stvkc::write_plots(small_result("cook", "md"), dir);
+  EXPECT_TRUE(fs::exists(dir / "largest_displacement.png"));
+  const std::string animation = read(dir / "animation.gp");
+  size_t titles = 0;
+  for (size_t at = 0; (at = animation.find("displacement × 5'", at)) != std::string::npos; ++at)
+    ++titles;
+  EXPECT_EQ(titles, 2u);  // both frames
+  EXPECT_NE(read(dir / "largest_displacement.gp").find("displacement × 5'"), std::string::npos);
   fs::remove_all(dir);
 }
 

@@ -52,6 +52,19 @@ std::vector<PointLabel> separated_labels(const std::vector<PointLabel>& labels, 
   return kept;
 }
 
+// The factor the animation magnifies displacements by: 1 when the largest is at least 5 % of the
+// body's size (a ParaView user would see it unscaled too), else the 1, 2 or 5 times a power of
+// ten that brings it closest below 10 % of the size, so a small deformation is visible and the
+// factor is a round number to print.
+double display_scale(double largest, double size) {
+  if (!(largest > 0) || !(size > 0) || largest >= 0.05 * size) return 1;
+  const double wanted = 0.1 * size / largest;
+  const double decade = std::pow(10.0, std::floor(std::log10(wanted)));
+  for (double m : {5.0, 2.0, 1.0})
+    if (m * decade <= wanted) return m * decade;
+  return decade;
+}
+
 std::string basis_title(const std::string& b) {
   return b == "lma" ? "linear modes" : b == "md" ? "modes + modal derivatives" : b;
 }
@@ -168,51 +181,93 @@ std::vector<fs::path> write_plots(const ReportResult& res, const fs::path& dir) 
     written.push_back(dir / "tracked_vertex.png");
   }
 
-  // Animation: the deformed mesh, full space left, reduced right.
+  // Animation: the deformed mesh, full space left, reduced right, its edges coloured by the
+  // displacement magnitude on one colour scale for both panels.
   if (!res.frames_reduced.empty()) {
+    const Eigen::Index nv = res.rest.cols();
+    const auto magnitude = [](const Eigen::VectorXd& u, Eigen::Index v) {
+      return std::hypot(u[2 * v], u[2 * v + 1]);
+    };
+    double size = 0, largest = 0;
+    for (int d = 0; d < 2; ++d)
+      size = std::max(size, res.rest.row(d).maxCoeff() - res.rest.row(d).minCoeff());
+    size_t largest_frame = 0;
+    for (size_t f = 0; f < res.frame_steps.size(); ++f)
+      for (const auto* u : {&res.frames_full[f], &res.frames_reduced[f]})
+        for (Eigen::Index v = 0; v < nv; ++v)
+          if (magnitude(*u, v) > largest) {
+            largest = magnitude(*u, v);
+            largest_frame = f;
+          }
+    const double scale = display_scale(largest, size);
     const fs::path frames = dir / "animation_frames.dat";
     auto data = fmt::output_file(frames.string());
+    double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
     auto edges = [&](const Eigen::VectorXd& u) {
       for (int e = 0; e < res.elements.cols(); ++e) {
         for (int a = 0; a <= 3; ++a) {
           const int v = res.elements(a % 3, e);
-          data.print("{} {}\n", res.rest(0, v) + u[2 * v], res.rest(1, v) + u[2 * v + 1]);
+          const double x = res.rest(0, v) + scale * u[2 * v];
+          const double y = res.rest(1, v) + scale * u[2 * v + 1];
+          data.print("{} {} {}\n", x, y, magnitude(u, v));
+          xmin = std::min(xmin, x);
+          xmax = std::max(xmax, x);
+          ymin = std::min(ymin, y);
+          ymax = std::max(ymax, y);
         }
         data.print("\n");
       }
       data.print("\n\n");
     };
-    double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
     for (size_t f = 0; f < res.frame_steps.size(); ++f) {
       edges(res.frames_full[f]);
       edges(res.frames_reduced[f]);
-      for (const auto* u : {&res.frames_full[f], &res.frames_reduced[f]})
-        for (int v = 0; v < res.rest.cols(); ++v) {
-          xmin = std::min(xmin, res.rest(0, v) + (*u)[2 * v]);
-          xmax = std::max(xmax, res.rest(0, v) + (*u)[2 * v]);
-          ymin = std::min(ymin, res.rest(1, v) + (*u)[2 * v + 1]);
-          ymax = std::max(ymax, res.rest(1, v) + (*u)[2 * v + 1]);
-        }
     }
     data.close();
     const double pad = 0.05 * std::max(xmax - xmin, ymax - ymin);
+    const std::string magnified =
+        scale == 1 ? std::string() : fmt::format(", displacement × {:g}", scale);
+    // The panels of frame f, for the animation and for the picture of the largest displacement.
+    const auto frame = [&](fmt::ostream& out, size_t f) {
+      out.print("set multiplot layout 1,2 title 't = {:.3f} s{}'\n", res.frame_steps[f] * res.dt,
+                magnified);
+      // One colour bar, beside the right panel: both panels share its range.
+      out.print(
+          "unset colorbox\nset title 'full space'\n"
+          "plot {} index {} using 1:2:3 with lines lc palette lw 1.5\n",
+          quoted(frames.string()), 2 * f);
+      out.print(
+          "set colorbox\nset title {} noenhanced\n"
+          "plot {} index {} using 1:2:3 with lines lc palette lw 1.5\n",
+          quoted(res.reduced_label), quoted(frames.string()), 2 * f + 1);
+      out.print("unset multiplot\n");
+    };
+    const auto setup = [&](fmt::ostream& out) {
+      out.print("set encoding utf8\n");  // the × of the factor, µ and — in the titles
+      out.print("set xrange [{}:{}]\nset yrange [{}:{}]\nset size ratio -1\nunset key\n",
+                xmin - pad, xmax + pad, ymin - pad, ymax + pad);
+      out.print("set palette rgbformulae 33,13,10\nset cbrange [0:{}]\nset cblabel '|u| (m)'\n",
+                largest > 0 ? largest : 1.0);
+    };
     const fs::path script = dir / "animation.gp";
     auto out = fmt::output_file(script.string());
     out.print("set terminal gif animate delay 6 size 1200,440\nset output {}\n",
               quoted((dir / "animation.gif").string()));
-    out.print("set xrange [{}:{}]\nset yrange [{}:{}]\nset size ratio -1\nunset key\n", xmin - pad,
-              xmax + pad, ymin - pad, ymax + pad);
-    for (size_t f = 0; f < res.frame_steps.size(); ++f) {
-      out.print("set multiplot layout 1,2 title 't = {:.3f} s'\n", res.frame_steps[f] * res.dt);
-      out.print("set title 'full space'\nplot {} index {} with lines lc rgb '#1f4e9a'\n",
-                quoted(frames.string()), 2 * f);
-      out.print("set title {} noenhanced\nplot {} index {} with lines lc rgb '#b3261e'\n",
-                quoted(res.reduced_label), quoted(frames.string()), 2 * f + 1);
-      out.print("unset multiplot\n");
-    }
+    setup(out);
+    for (size_t f = 0; f < res.frame_steps.size(); ++f) frame(out, f);
     out.close();
     gnuplot(script);
     written.push_back(dir / "animation.gif");
+
+    const fs::path still = dir / "largest_displacement.gp";
+    auto picture = fmt::output_file(still.string());
+    picture.print("set terminal pngcairo size 1200,440\nset output {}\n",
+                  quoted((dir / "largest_displacement.png").string()));
+    setup(picture);
+    frame(picture, largest_frame);
+    picture.close();
+    gnuplot(still);
+    written.push_back(dir / "largest_displacement.png");
   }
   return written;
 }
