@@ -60,9 +60,8 @@ double display_scale(double largest, double size) {
   if (!(largest > 0) || !(size > 0) || largest >= 0.05 * size) return 1;
   const double wanted = 0.1 * size / largest;
   const double decade = std::pow(10.0, std::floor(std::log10(wanted)));
-  for (double m : {5.0, 2.0, 1.0})
-    if (m * decade <= wanted) return m * decade;
-  return decade;
+  // decade <= wanted, so m = 1 always qualifies.
+  return 5 * decade <= wanted ? 5 * decade : 2 * decade <= wanted ? 2 * decade : decade;
 }
 
 std::string basis_title(const std::string& b) {
@@ -195,8 +194,8 @@ std::vector<fs::path> write_plots(const ReportResult& res, const fs::path& dir) 
     for (size_t f = 0; f < res.frame_steps.size(); ++f)
       for (const auto* u : {&res.frames_full[f], &res.frames_reduced[f]})
         for (Eigen::Index v = 0; v < nv; ++v)
-          if (magnitude(*u, v) > largest) {
-            largest = magnitude(*u, v);
+          if (const double m = magnitude(*u, v); m > largest) {
+            largest = m;
             largest_frame = f;
           }
     const double scale = display_scale(largest, size);
