@@ -33,7 +33,8 @@ class GridMesh:
     corner k to corner k + 1. curve_names[k] names its physical group (None: no group).
     """
 
-    def __init__(self, title, x0, y0, dx, dy, nx, ny, inside, outline, curve_names, surface_name):
+    def __init__(self, title, x0, y0, dx, dy, nx, ny, inside, outline, curve_names, surface_name,
+                 warp=None):
         self.title = title
         self.surface_name = surface_name
         self.curve_names = curve_names
@@ -44,6 +45,8 @@ class GridMesh:
         grid = sorted(used, key=lambda p: (p[1], p[0]))
         self.index = {p: k for k, p in enumerate(grid)}
         self.vertices = [(x0 + i * dx, y0 + j * dy) for i, j in grid]
+        if warp is not None:  # a mapped grid: same topology, vertices moved by warp(x, y)
+            self.vertices = [warp(x, y) for x, y in self.vertices]
         self.triangles = []
         for i, j in cells:
             a, b = self.index[(i, j)], self.index[(i + 1, j)]
@@ -202,6 +205,16 @@ def bracket():
                     [None, "tip", None, None, "clamp", None], "bracket")
 
 
+def cook_membrane(n):
+    """Cook's membrane: the tapered plate with corners (0, 0), (48, 44), (48, 60), (0, 44) m, an
+    n x n grid mapped onto it, clamped at x = 0, sheared on the edge x = 48."""
+    def warp(xi, eta):
+        return (48.0 * xi, 44.0 * xi + eta * (44.0 - 28.0 * xi))
+    return GridMesh(f"Cook's membrane {n} x {n}", 0.0, 0.0, 1.0 / n, 1.0 / n, n, n,
+                    lambda i, j: True, [(0, 0), (n, 0), (n, n), (0, n)],
+                    [None, "load", None, "clamp"], "membrane", warp=warp)
+
+
 def main():
     cantilever = beam(80, 10)
     cantilever.write_msh41("cantilever/beam.msh")
@@ -213,6 +226,7 @@ def main():
     lb.write_msh41("lbracket/bracket.msh")
     lb.write_triangle("lbracket/bracket")
     beam(200, 25, groups=("clamp", "tip")).write_msh41("bench/beam_10k.msh")
+    cook_membrane(24).write_msh41("cook_membrane/membrane.msh")
 
 
 if __name__ == "__main__":

@@ -14,7 +14,7 @@ inline Scene cantilever_scene() {
   return read_scene(std::string(STVKC_SOURCE_DIR) + "/examples/cantilever/scene.toml");
 }
 
-enum class BasisKind { LinearModes, ModalDerivatives, Random };
+enum class BasisKind { LinearModes, ModalDerivatives, LoadVectors, Random };
 
 inline const char* basis_name(BasisKind k) {
   switch (k) {
@@ -22,6 +22,8 @@ inline const char* basis_name(BasisKind k) {
       return "linear modes";
     case BasisKind::ModalDerivatives:
       return "modal derivatives";
+    case BasisKind::LoadVectors:
+      return "modal derivatives and load vectors";
     case BasisKind::Random:
       return "random";
   }
@@ -33,7 +35,9 @@ inline Basis make_basis(const Problem& p, BasisKind kind, int r, unsigned seed =
   Scene scene = p.scene;
   scene.basis.size = r;
   scene.basis.linear_modes = kind == BasisKind::LinearModes ? r : 10;
-  scene.basis.modal_derivatives = kind == BasisKind::ModalDerivatives;
+  scene.basis.modal_derivatives =
+      kind == BasisKind::ModalDerivatives || kind == BasisKind::LoadVectors;
+  scene.basis.load_vectors = kind == BasisKind::LoadVectors;
   if (kind != BasisKind::Random) {
     Problem q = make_problem(scene);
     return build_basis(q, BasisOptions{false});

@@ -53,6 +53,7 @@ void expect_same(const ReducedModel& a, const ReducedModel& b) {
   EXPECT_EQ(a.integrator.dt, b.integrator.dt);
   EXPECT_EQ(a.damping.stiffness, b.damping.stiffness);
   EXPECT_EQ(a.basis.frequencies_hz, b.basis.frequencies_hz);
+  EXPECT_EQ(a.basis.load_vectors, b.basis.load_vectors);
 }
 
 TEST(ModelFile, RoundTripsEveryNumberExactly) {

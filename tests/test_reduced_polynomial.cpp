@@ -93,7 +93,8 @@ TEST_P(ReducedPolynomial, BasisIsMassOrthonormalAndStiffnessIsSymmetric) {
 
 std::vector<PolynomialCase> polynomial_cases() {
   std::vector<PolynomialCase> cases;
-  for (BasisKind k : {BasisKind::LinearModes, BasisKind::ModalDerivatives, BasisKind::Random})
+  for (BasisKind k : {BasisKind::LinearModes, BasisKind::ModalDerivatives, BasisKind::LoadVectors,
+                      BasisKind::Random})
     for (int r : {5, 10, 20, 30}) cases.push_back({k, r});
   return cases;
 }
@@ -101,6 +102,7 @@ std::vector<PolynomialCase> polynomial_cases() {
 std::string case_name(const ::testing::TestParamInfo<PolynomialCase>& info) {
   const char* k = info.param.kind == BasisKind::LinearModes        ? "Modes"
                   : info.param.kind == BasisKind::ModalDerivatives ? "ModalDerivatives"
+                  : info.param.kind == BasisKind::LoadVectors      ? "LoadVectors"
                                                                    : "Random";
   return std::string(k) + "R" + std::to_string(info.param.r);
 }

@@ -227,6 +227,29 @@ TEST(SceneRead, PathsResolveAgainstTheSceneFolder) {
   EXPECT_EQ(*bare.basis.file, std::filesystem::path("modes/u.txt"));
 }
 
+TEST(SceneRead, LoadVectorsCountTowardsTheBasisSizeAndClashWithAFile) {
+  const std::string loads =
+      "[[loads]]\nkind = \"gravity\"\nacceleration = [0.0, -9.81]\n"
+      "[[loads]]\nkind = \"point\"\nvertices = [3]\nforce = [1.0, 0.0]\n";
+  const auto basis = [&](const std::string& body) {
+    return std::string(kMinimal) + loads + "[basis]\n" + body;
+  };
+  const std::string fits = "linear_modes = 2\nmodal_derivatives = false\nsize = 4\n";
+  const Scene s = parse_scene(basis(fits + "load_vectors = true\n"), "scene.toml");
+  EXPECT_TRUE(s.basis.load_vectors);
+  EXPECT_EQ(s.basis.size, 4);
+  EXPECT_FALSE(parse_scene(std::string(kMinimal), "scene.toml").basis.load_vectors);
+  EXPECT_TRUE(contains(error_of(basis(fits)),
+                       "basis.size = 4: more than the 2 vectors that linear_modes = 2"));
+  EXPECT_TRUE(contains(error_of(basis("linear_modes = 2\nmodal_derivatives = false\nsize = 5\n"
+                                      "load_vectors = true\n")),
+                       "more than the 4 vectors that linear_modes = 2 without modal derivatives "
+                       "and 2 load vectors provides"));
+  EXPECT_TRUE(contains(error_of(basis("file = \"u.txt\"\nload_vectors = true\n")),
+                       "basis.load_vectors: not allowed together with basis.file"));
+  EXPECT_TRUE(contains(error_of(basis("load_vectors = 1\n")), "basis.load_vectors"));
+}
+
 TEST(SceneRead, ReadsAFileFromDisk) {
   const std::filesystem::path folder =
       std::filesystem::path(::testing::TempDir()) / "stvkc_scene_test";

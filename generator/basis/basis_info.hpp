@@ -11,6 +11,7 @@ struct BasisInfo {
   int linear_modes = 0;
   bool modal_derivatives = false;
   int size = 0;
+  int load_vectors = 0;  // static load responses among the first columns (basis.load_vectors)
   Eigen::VectorXd frequencies_hz;  // of the linear modes, when computed
 };
 

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "basis/basis_file.hpp"
+#include "basis/load_vectors.hpp"
 #include "basis/mass_pca.hpp"
 #include "basis/modal_derivatives.hpp"
 #include "basis/modes.hpp"
@@ -50,12 +51,14 @@ Basis build_basis(const Problem& p, const BasisOptions& options) {
   if (k >= fem.num_free())
     fail("{}: basis.linear_modes = {} but the model has only {} free DOFs; ask for fewer modes",
          scene_name, k, fem.num_free());
-  const int available = spec.modal_derivatives ? k + num_pairs(k) : k;
+  const int num_loads = spec.load_vectors ? static_cast<int>(p.loads.size()) : 0;
+  const int available = (spec.modal_derivatives ? k + num_pairs(k) : k) + num_loads;
   if (spec.size > available || spec.size > fem.num_free())
     fail(
-        "{}: basis.size = {} but {} linear modes{} give at most {} vectors ({} free DOFs); lower "
-        "basis.size or raise basis.linear_modes",
+        "{}: basis.size = {} but {} linear modes{}{} give at most {} vectors ({} free DOFs); "
+        "lower basis.size or raise basis.linear_modes",
         scene_name, spec.size, k, spec.modal_derivatives ? " with their modal derivatives" : "",
+        num_loads > 0 ? fmt::format(" and {} load vectors", num_loads) : "",
         std::min(available, fem.num_free()), fem.num_free());
   Progress progress("basis", 3, options.progress);
   const SparseMatrix K0 = fem.rest_stiffness();
@@ -66,7 +69,17 @@ Basis build_basis(const Problem& p, const BasisOptions& options) {
   progress.update(2);
   const Eigen::MatrixXd X =
       weighted_modes_and_derivatives(modes.vectors, modes.eigenvalues, derivatives);
-  b.U = mass_pca(X, M, spec.size, scene_name + ": [basis]");
+  const std::string what = scene_name + ": [basis]";
+  if (spec.load_vectors) {
+    Eigen::MatrixXd forces(fem.num_free(), num_loads);
+    for (int l = 0; l < num_loads; ++l) forces.col(l) = fem.dofs().restrict(p.loads[l].force);
+    const LoadVectors lv = static_load_vectors(K0, M, forces, scene_name);
+    for (const std::string& n : lv.notes) fmt::print(stderr, "stvkc: warning: {}\n", n);
+    b.U = basis_with_load_vectors(lv.vectors, X, M, spec.size, what);
+    b.info.load_vectors = std::min(spec.size, static_cast<int>(lv.kept.size()));
+  } else {
+    b.U = mass_pca(X, M, spec.size, what);
+  }
   progress.update(3);
   b.info.kind = spec.modal_derivatives ? "modal_derivatives" : "modes";
   b.info.linear_modes = k;

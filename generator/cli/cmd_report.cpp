@@ -1,4 +1,4 @@
-// stvkc report SCENE [--sizes 5,10,20,30] [--bases lma,md] [-o DIR]: error against run time.
+// stvkc report SCENE [--sizes 5,10,20,30] [--bases lma,md,mdl] [-o DIR]: error against run time.
 #include <fmt/format.h>
 #include <fmt/os.h>
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "report/report_bases.hpp"
 
 namespace {
 
@@ -39,6 +40,12 @@ CLI::Validator whole_number(int min) {
         return {};
       },
       "");
+}
+
+std::vector<std::string> report_basis_names() {
+  std::vector<std::string> names;
+  for (const ReportBasis& b : kReportBases) names.emplace_back(b.name);
+  return names;
 }
 
 // A command: its options live in `args`, filled by the parse; `run` is called only after the
@@ -143,11 +150,12 @@ Command add_report(CLI::App& parent) {
   c.app
       ->add_option("--bases", a->bases,
                    "the bases to compare, comma-separated: lma (linear modes), md (modes and "
-                   "modal derivatives)")
+                   "modal derivatives), mdl (modes, derivatives and the static response to each "
+                   "load)")
       ->type_name("BASIS")
       ->delimiter(',')
       ->allow_extra_args(false)
-      ->check(CLI::IsMember({"lma", "md"}));
+      ->check(CLI::IsMember(report_basis_names()));
   c.app
       ->add_option("-o", a->out_dir,
                    "the folder for the outputs (default: out/report/<scene folder>)")

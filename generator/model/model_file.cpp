@@ -126,6 +126,7 @@ void write_model(const ReducedModel& m, const std::filesystem::path& header) {
                 {"linear_modes", m.basis.linear_modes},
                 {"modal_derivatives", m.basis.modal_derivatives},
                 {"size", m.basis.size},
+                {"load_vectors", m.basis.load_vectors},
                 {"frequencies_hz", freqs}};
   j["mesh"] = {{"num_vertices", m.rest_positions.cols()},
                {"num_elements", m.elements.cols()},
@@ -489,6 +490,9 @@ ReducedModel read_model(const std::filesystem::path& header) {
   m.basis.linear_modes = rd.get<int>(basis, "linear_modes");
   m.basis.modal_derivatives = rd.get<bool>(basis, "modal_derivatives");
   m.basis.size = rd.get<int>(basis, "size");
+  // Optional: files written before basis.load_vectors existed have none.
+  if (basis.is_object() && basis.contains("load_vectors"))
+    m.basis.load_vectors = rd.get_in<int>(basis, "load_vectors", 0, r);
   const auto freqs = rd.get<std::vector<double>>(basis, "frequencies_hz");
   m.basis.frequencies_hz =
       Eigen::Map<const Eigen::VectorXd>(freqs.data(), static_cast<long>(freqs.size()));

@@ -1,5 +1,7 @@
 #include "reduced/reduced_model.hpp"
 
+#include <algorithm>
+
 #include "common/error.hpp"
 #include "common/pairs.hpp"
 
@@ -18,6 +20,7 @@ ReducedModel truncate(const ReducedModel& m, int r_new) {
   for (auto& load : t.loads) load.force = load.force.head(r_new).eval();
   t.U = m.U.leftCols(r_new);
   t.basis.size = r_new;
+  t.basis.load_vectors = std::min(t.basis.load_vectors, r_new);
   return t;
 }
 

@@ -71,16 +71,19 @@ Scene scene_for_basis(Scene scene, const std::string& basis, int size) {
   if (basis == "lma") {
     scene.basis.modal_derivatives = false;
     scene.basis.linear_modes = size;
-  } else if (basis == "md") {
+  } else if (basis == "md" || basis == "mdl") {
     scene.basis.modal_derivatives = true;
+    scene.basis.load_vectors = basis == "mdl";
     // Enough modes that modes + derivatives cover the largest size.
     while (scene.basis.linear_modes +
                scene.basis.linear_modes * (scene.basis.linear_modes + 1) / 2 <
            size)
       ++scene.basis.linear_modes;
   } else {
-    fail("report: unknown basis '{}'; use lma (linear modes) or md (modes + modal derivatives)",
-         basis);
+    fail(
+        "report: unknown basis '{}'; use lma (linear modes), md (modes + modal derivatives) or "
+        "mdl (modes, derivatives and load vectors)",
+        basis);
   }
   return scene;
 }

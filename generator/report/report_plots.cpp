@@ -9,6 +9,7 @@
 
 #include "common/error.hpp"
 #include "common/subprocess.hpp"
+#include "report/report_bases.hpp"
 
 namespace stvkc {
 
@@ -65,7 +66,8 @@ double display_scale(double largest, double size) {
 }
 
 std::string basis_title(const std::string& b) {
-  return b == "lma" ? "linear modes" : b == "md" ? "modes + modal derivatives" : b;
+  const ReportBasis* rb = find_report_basis(b);
+  return rb ? std::string(rb->title) : b;
 }
 
 // Both terminals from one plot body.

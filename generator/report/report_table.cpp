@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "report/report_bases.hpp"
+
 namespace stvkc {
 
 namespace {
@@ -18,9 +20,8 @@ std::string cell(double x, const char* spec) {
 }
 
 std::string basis_label(const std::string& b) {
-  if (b == "lma") return "linear modes";
-  if (b == "md") return "modes + derivatives";
-  return b;
+  const ReportBasis* rb = find_report_basis(b);
+  return rb ? std::string(rb->label) : b;
 }
 
 }  // namespace

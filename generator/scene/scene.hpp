@@ -95,6 +95,9 @@ struct BasisSpec {
   int size = scene_defaults::basis_size;
   std::optional<std::filesystem::path> file;  // user basis, resolved against the scene folder
   bool orthonormalize = true;
+  // Put the static response K0⁻¹ f_k of every scene load into the basis before mass-PCA fills the
+  // rest: a scene whose loads are known then has its linear static solution in the span.
+  bool load_vectors = false;
 };
 
 struct Codegen {

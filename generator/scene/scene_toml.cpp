@@ -321,7 +321,8 @@ class Reader {
   Load read_load(const toml::table& table, const std::string& path) const;
   Damping read_damping(const toml::table& root) const;
   Integrator read_integrator(const toml::table& root) const;
-  BasisSpec read_basis(const toml::table& root, const std::filesystem::path& scene_path) const;
+  BasisSpec read_basis(const toml::table& root, const std::filesystem::path& scene_path,
+                       std::size_t num_loads) const;
   Codegen read_codegen(const toml::table& root) const;
 
   std::string file_;
@@ -558,16 +559,19 @@ Integrator Reader::read_integrator(const toml::table& root) const {
   return in;
 }
 
-BasisSpec Reader::read_basis(const toml::table& root,
-                             const std::filesystem::path& scene_path) const {
+BasisSpec Reader::read_basis(const toml::table& root, const std::filesystem::path& scene_path,
+                             std::size_t num_loads) const {
   BasisSpec b;
   const toml::table* t = table(root, "", "basis");
   if (!t) return b;
   const std::string_view p = "basis";
-  check_keys(*t, p, {"linear_modes", "modal_derivatives", "size", "file", "orthonormalize"});
+  check_keys(
+      *t, p,
+      {"linear_modes", "modal_derivatives", "size", "file", "orthonormalize", "load_vectors"});
   auto modes = integer(*t, p, "linear_modes");
   auto derivatives = boolean(*t, p, "modal_derivatives");
   auto size = integer(*t, p, "size");
+  auto load_vectors = boolean(*t, p, "load_vectors");
   if (auto file = string(*t, p, "file")) {
     check(*file, !file->value.empty(), "must name a basis file");
     // A user basis replaces the generated one, so the keys that shape the generated one clash.
@@ -575,6 +579,7 @@ BasisSpec Reader::read_basis(const toml::table& root,
     if (modes) clashes.emplace_back(modes->line, modes->path);
     if (derivatives) clashes.emplace_back(derivatives->line, derivatives->path);
     if (size) clashes.emplace_back(size->line, size->path);
+    if (load_vectors) clashes.emplace_back(load_vectors->line, load_vectors->path);
     if (!clashes.empty()) {
       std::sort(clashes.begin(), clashes.end());
       fail_at(clashes[0].first,
@@ -589,6 +594,7 @@ BasisSpec Reader::read_basis(const toml::table& root,
     b.linear_modes = modes->value;
   }
   if (derivatives) b.modal_derivatives = derivatives->value;
+  if (load_vectors) b.load_vectors = load_vectors->value;
   if (size) {
     check(*size, size->value >= 1, "must be >= 1");
     b.size = size->value;
@@ -596,14 +602,16 @@ BasisSpec Reader::read_basis(const toml::table& root,
   if (!b.file) {
     // The basis is reduced from the linear modes and, optionally, their pairwise derivatives.
     const long m = b.linear_modes;
-    const long available = b.modal_derivatives ? m + m * (m + 1) / 2 : m;
+    const long loads = b.load_vectors ? static_cast<long>(num_loads) : 0;
+    const long available = (b.modal_derivatives ? m + m * (m + 1) / 2 : m) + loads;
     if (b.size > available) {
       const int line = size ? size->line : (modes ? modes->line : line_of(*t));
       fail_at(line,
-              "basis.size = {}: more than the {} vectors that linear_modes = {} {} provides; lower "
-              "size{}",
+              "basis.size = {}: more than the {} vectors that linear_modes = {} {}{} provides; "
+              "lower size{}",
               b.size, available, m,
               b.modal_derivatives ? "with modal derivatives" : "without modal derivatives",
+              loads > 0 ? fmt::format(" and {} load vector{}", loads, loads == 1 ? "" : "s") : "",
               b.modal_derivatives ? " or raise linear_modes"
                                   : ", raise linear_modes or set modal_derivatives = true");
     }
@@ -638,7 +646,7 @@ Scene Reader::read(const toml::table& root, const std::filesystem::path& scene_p
   for (const auto& [t, path] : tables(root, "loads")) scene.loads.push_back(read_load(*t, path));
   scene.damping = read_damping(root);
   scene.integrator = read_integrator(root);
-  scene.basis = read_basis(root, scene_path);
+  scene.basis = read_basis(root, scene_path, scene.loads.size());
   scene.codegen = read_codegen(root);
   return scene;
 }

@@ -374,6 +374,15 @@ def cases():
                        ("codegen.scalar", "half"), ("codegen.form", "fast"),
                        ("basis.kind", "pca")):
         refuse("ranges", f"{key} = {value}", set_key(key, value))
+    # basis.load_vectors is optional (files from before it have none): 0 to r when present
+    def load_vectors(value):
+        return header_fn(lambda h: h["basis"].update(
+            load_vectors=value(h) if callable(value) else value))
+    for value in ("1", 1.5, True, None, -1, lambda h: h["r"] + 1):
+        label = "r + 1" if callable(value) else json.dumps(value)
+        refuse("ranges", f"basis.load_vectors = {label}", load_vectors(value))
+    accept("ranges", "basis.load_vectors = r", load_vectors(lambda h: h["r"]))
+    accept("ranges", "basis.load_vectors = 0", load_vectors(0))
     for key, value in (("integrator.beta", 0.0), ("integrator.steps", 0),
                        ("damping.mass", 0.0), ("codegen.form", "table")):
         accept("ranges", f"{key} = {value}", set_key(key, value))

@@ -107,4 +107,6 @@ def _basis_summary(basis):
     parts = [str(kind)]
     if "linear_modes" in basis and kind != "file":
         parts.append(f"{basis['linear_modes']} linear modes")
+    if basis.get("load_vectors", 0) > 0:
+        parts.append(f"{basis['load_vectors']} load vectors")
     return ", ".join(parts)

@@ -280,6 +280,8 @@ def load(path):
     _int(path, basis, "linear_modes", "basis.")
     _get(path, basis, "modal_derivatives", (bool,), "basis.")
     _int(path, basis, "size", "basis.")
+    if "load_vectors" in basis:  # optional: files written before basis.load_vectors have none
+        _int(path, basis, "load_vectors", "basis.", lo=0, hi=r)
     for k, f in enumerate(_get(path, basis, "frequencies_hz", (list,), "basis.")):
         if isinstance(f, bool) or not isinstance(f, (int, float)):
             _fail(path, f"key 'basis.frequencies_hz[{k}]' is {json.dumps(f)}, expected a number")

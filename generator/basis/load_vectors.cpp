@@ -1,0 +1,77 @@
+#include "basis/load_vectors.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/SparseCholesky>
+
+#include "basis/mass_pca.hpp"
+#include "common/error.hpp"
+
+namespace stvkc {
+
+namespace {
+
+// Removes from the columns of Y their components along the M-orthonormal columns of L, twice:
+// one classical Gram-Schmidt pass leaves O(ε κ) of them, the second brings that to O(ε).
+void deflate(Eigen::MatrixXd& Y, const Eigen::MatrixXd& L, const SparseMatrix& M) {
+  if (L.cols() == 0) return;
+  const Eigen::MatrixXd ML = M * L;
+  for (int pass = 0; pass < 2; ++pass) Y -= L * (ML.transpose() * Y);
+}
+
+}  // namespace
+
+LoadVectors static_load_vectors(const SparseMatrix& K0, const SparseMatrix& M,
+                                const Eigen::MatrixXd& forces, const std::string& what) {
+  LoadVectors out;
+  out.vectors.resize(forces.rows(), 0);
+  if (forces.cols() == 0) return out;
+  Eigen::SimplicialLDLT<SparseMatrix> solver(K0);
+  if (solver.info() != Eigen::Success)
+    fail("{}: load vectors: K0 cannot be factorized; is the model constrained?", what);
+  const Eigen::MatrixXd S = solver.solve(forces);
+  for (Eigen::Index k = 0; k < S.cols(); ++k) {
+    Eigen::VectorXd s = S.col(k);
+    const double before = std::sqrt(std::max(0.0, s.dot(M * s)));
+    if (!(before > 0.0)) {
+      out.notes.push_back(fmt::format(
+          "{}: load {} acts on fixed vertices only, so it has no load vector", what, k));
+      continue;
+    }
+    Eigen::MatrixXd col = s;
+    deflate(col, out.vectors, M);
+    const double after = std::sqrt(std::max(0.0, col.col(0).dot(M * col.col(0))));
+    // The same threshold as mass_orthonormalize: a response that keeps less than 1e-10 of its
+    // length outside the earlier ones adds no direction.
+    if (!(after > 1e-10 * before)) {
+      out.notes.push_back(fmt::format(
+          "{}: load {} has the static response of an earlier load (same pattern), so it adds no "
+          "load vector",
+          what, k));
+      continue;
+    }
+    out.vectors.conservativeResize(Eigen::NoChange, out.vectors.cols() + 1);
+    out.vectors.col(out.vectors.cols() - 1) = col.col(0) / after;
+    out.kept.push_back(static_cast<int>(k));
+  }
+  return out;
+}
+
+Eigen::MatrixXd basis_with_load_vectors(const Eigen::MatrixXd& L, const Eigen::MatrixXd& X,
+                                        const SparseMatrix& M, int size, const std::string& what) {
+  const int nl = std::min<int>(size, static_cast<int>(L.cols()));
+  Eigen::MatrixXd U(L.rows(), size);
+  U.leftCols(nl) = L.leftCols(nl);
+  if (size > nl) {
+    Eigen::MatrixXd Y = X;
+    deflate(Y, L, M);
+    U.rightCols(size - nl) = mass_pca(Y, M, size - nl, what);
+  }
+  // The PCA directions are M-orthogonal to L only up to the deflation's rounding; one more
+  // orthonormalization makes Uᵀ M U = I to the 1e-15 level the rest of the pipeline assumes.
+  mass_orthonormalize(U, M, what);
+  fix_signs(U);
+  return U;
+}
+
+}  // namespace stvkc

@@ -1,0 +1,34 @@
+#pragma once
+// Load vectors: the linear static response K0⁻¹ f_k to each load of a scene, put into the basis
+// ahead of mass-PCA so that the scene's own static equilibrium lies in the span (the static
+// correction, or mode-acceleration idea, of structural dynamics). The response to a load is
+// spread over many high modes, which mass-PCA over modes and derivatives leaves out.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "fem/stvk_fem.hpp"
+
+namespace stvkc {
+
+struct LoadVectors {
+  Eigen::MatrixXd vectors;         // free DOFs × kept, M-orthonormal, in load order
+  std::vector<int> kept;           // the load index of each column
+  std::vector<std::string> notes;  // one per load left out, saying why
+};
+
+// forces: free DOFs × loads. A load whose response is zero (it acts on fixed DOFs only) or lies in
+// the span of the earlier ones (loads with one pattern and different time windows) is left out
+// with a note; `what` names the scene in messages.
+LoadVectors static_load_vectors(const SparseMatrix& K0, const SparseMatrix& M,
+                                const Eigen::MatrixXd& forces, const std::string& what);
+
+// The size-`size` basis [L  P]: the first min(size, cols(L)) load vectors, then the mass-PCA
+// directions P of the candidates X after their components along L are removed. Taking L whole is
+// the limit of an ever larger weight on the load vectors in one mass-PCA, where any finite weight
+// would leave a residual of the static response at the level of the other weights; the result
+// stays nested (its first r' columns are the size-r' result).
+Eigen::MatrixXd basis_with_load_vectors(const Eigen::MatrixXd& L, const Eigen::MatrixXd& X,
+                                        const SparseMatrix& M, int size, const std::string& what);
+
+}  // namespace stvkc
