@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Set-up, build, and the main job: `stvkc report` on the default cantilever scene, which runs the
 # full-space reference and the generated reduced solvers side by side and writes the table, the
-# error-against-time plot, the tracked-vertex plot and an animation.
+# error-against-time plot, the tracked-vertex plot and an animation. Then the same on Cook's
+# membrane, a small deformation (the animation magnified) where the third basis, with the static
+# response to the load (mdl), is the one that gets the static equilibrium right.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
@@ -12,3 +14,5 @@ cd "$(dirname "$0")/.."
 out=out/demo
 rm -rf "$out"
 ./build/stvkc report examples/cantilever/scene.toml --sizes 5,10,20,30 --bases lma,md -o "$out"
+./build/stvkc report examples/cook_membrane/scene.toml --sizes 5,10,20 --bases lma,md,mdl \
+  -o "$out/cook_membrane"

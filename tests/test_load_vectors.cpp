@@ -91,6 +91,27 @@ TEST(LoadVectors, SmallDeformationStaticErrorFallsFarBelowModesAndDerivatives) {
   EXPECT_LT(error[1], 1e-2 * error[0]) << "with " << error[1] << ", without " << error[0];
 }
 
+// The example the docs show: Cook's membrane, a small shear deformation, at r = 10 (the report's
+// table: static error 9.4e-3 with md, 8.5e-6 with mdl).
+TEST(LoadVectors, CookMembraneExampleGetsItsStaticEquilibrium) {
+  Scene s = read_scene(std::string(STVKC_SOURCE_DIR) + "/examples/cook_membrane/scene.toml");
+  s.basis.size = 10;
+  const Problem p = make_problem(s);
+  StaticOptions so;
+  so.progress = false;
+  so.tolerance = 1e-12;
+  const Eigen::VectorXd u_full =
+      solve_static(*p.fem, external_force(p.loads, 0.0, p.mesh().num_dofs()), so).u;
+  double error[2];
+  for (bool loads : {false, true}) {
+    s.basis.load_vectors = loads;
+    const ReducedModel m = precompute_quietly(s);
+    error[loads] = (m.U * solve_reduced_static(m) - u_full).norm() / u_full.norm();
+  }
+  EXPECT_GT(error[0], 1e-3);
+  EXPECT_LT(error[1], 1e-4);
+}
+
 TEST(LoadVectors, BasisIsMassOrthonormalAndNested) {
   const Scene s = three_load_scene(9, true);
   const Problem p = make_problem(s);
