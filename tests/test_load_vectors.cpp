@@ -5,7 +5,9 @@
 #include <Eigen/SparseCholesky>
 
 #include "basis/load_vectors.hpp"
+#include "basis/modes.hpp"
 #include "common/error.hpp"
+#include "fem/stiffness_derivative.hpp"
 #include "model/model_file.hpp"
 #include "reduced/precompute.hpp"
 #include "reduced/reduced_model.hpp"
@@ -147,6 +149,31 @@ TEST(LoadVectors, LoadsWithoutAResponseOrWithARepeatedPatternAddNoVector) {
       << lv.notes[1];
   const Eigen::MatrixXd G = lv.vectors.transpose() * fem.mass() * lv.vectors;
   EXPECT_LT((G - Eigen::MatrixXd::Identity(2, 2)).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(LoadVectors, LoadDerivativesSolveTheModalDerivativeEquationWithTheirWeight) {
+  const Problem p = make_problem(three_load_scene(5, true));
+  const StvkFem<2>& fem = *p.fem;
+  const SparseMatrix K0 = fem.rest_stiffness(), M = fem.mass();
+  const Modes modes = linear_modes(K0, M, 3);
+  Eigen::MatrixXd forces(fem.num_free(), 2);
+  forces << fem.dofs().restrict(p.loads[1].force), fem.dofs().restrict(p.loads[2].force);
+  const LoadVectors lv = static_load_vectors(K0, M, forces, "scene");
+  const Eigen::MatrixXd D =
+      weighted_load_derivatives(fem, K0, modes.vectors, modes.eigenvalues, lv.vectors);
+  ASSERT_EQ(D.cols(), 6);
+  const double l1 = modes.eigenvalues[0];
+  for (int l = 0; l < 2; ++l)
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::VectorXd s = lv.vectors.col(l);
+      Eigen::MatrixXd pair(fem.mesh().num_dofs(), 2);
+      pair << fem.dofs().expand(modes.vectors.col(i)), fem.dofs().expand(s);
+      // (∂K/∂u)[ψ_i] s is column p(0, 1) of the pair derivatives.
+      const Eigen::VectorXd rhs = -fem.dofs().restrict(stiffness_derivatives(fem, pair).col(1));
+      const double weight = l1 * l1 / (modes.eigenvalues[i] * s.dot(K0 * s));
+      const Eigen::VectorXd residual = K0 * (D.col(l * 3 + i) / weight) - rhs;
+      EXPECT_LT(residual.norm(), 1e-9 * rhs.norm()) << "load " << l << ", mode " << i;
+    }
 }
 
 TEST(LoadVectors, CountIsRecordedInTheModelFileAndKeptByTruncation) {

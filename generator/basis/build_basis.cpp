@@ -52,13 +52,16 @@ Basis build_basis(const Problem& p, const BasisOptions& options) {
     fail("{}: basis.linear_modes = {} but the model has only {} free DOFs; ask for fewer modes",
          scene_name, k, fem.num_free());
   const int num_loads = spec.load_vectors ? static_cast<int>(p.loads.size()) : 0;
-  const int available = (spec.modal_derivatives ? k + num_pairs(k) : k) + num_loads;
+  const int available =
+      spec.modal_derivatives ? k + num_pairs(k) + num_loads * (1 + k) : k + num_loads;
   if (spec.size > available || spec.size > fem.num_free())
     fail(
         "{}: basis.size = {} but {} linear modes{}{} give at most {} vectors ({} free DOFs); "
         "lower basis.size or raise basis.linear_modes",
         scene_name, spec.size, k, spec.modal_derivatives ? " with their modal derivatives" : "",
-        num_loads > 0 ? fmt::format(" and {} load vectors", num_loads) : "",
+        num_loads > 0 ? fmt::format(" and {} load vectors{}", num_loads,
+                                    spec.modal_derivatives ? " with their derivatives" : "")
+                      : "",
         std::min(available, fem.num_free()), fem.num_free());
   Progress progress("basis", 3, options.progress);
   const SparseMatrix K0 = fem.rest_stiffness();
@@ -75,7 +78,15 @@ Basis build_basis(const Problem& p, const BasisOptions& options) {
     for (int l = 0; l < num_loads; ++l) forces.col(l) = fem.dofs().restrict(p.loads[l].force);
     const LoadVectors lv = static_load_vectors(K0, M, forces, scene_name);
     for (const std::string& n : lv.notes) fmt::print(stderr, "stvkc: warning: {}\n", n);
-    b.U = basis_with_load_vectors(lv.vectors, X, M, spec.size, what);
+    if (spec.modal_derivatives) {
+      const Eigen::MatrixXd D =
+          weighted_load_derivatives(fem, K0, modes.vectors, modes.eigenvalues, lv.vectors);
+      Eigen::MatrixXd candidates(X.rows(), X.cols() + D.cols());
+      candidates << X, D;
+      b.U = basis_with_load_vectors(lv.vectors, candidates, M, spec.size, what);
+    } else {
+      b.U = basis_with_load_vectors(lv.vectors, X, M, spec.size, what);
+    }
     b.info.load_vectors = std::min(spec.size, static_cast<int>(lv.kept.size()));
   } else {
     b.U = mass_pca(X, M, spec.size, what);

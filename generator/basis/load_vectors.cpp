@@ -5,7 +5,9 @@
 #include <Eigen/SparseCholesky>
 
 #include "basis/mass_pca.hpp"
+#include "basis/modal_derivatives.hpp"
 #include "common/error.hpp"
+#include "common/pairs.hpp"
 
 namespace stvkc {
 
@@ -53,6 +55,26 @@ LoadVectors static_load_vectors(const SparseMatrix& K0, const SparseMatrix& M,
     out.vectors.conservativeResize(Eigen::NoChange, out.vectors.cols() + 1);
     out.vectors.col(out.vectors.cols() - 1) = col.col(0) / after;
     out.kept.push_back(static_cast<int>(k));
+  }
+  return out;
+}
+
+Eigen::MatrixXd weighted_load_derivatives(const StvkFem<2>& fem, const SparseMatrix& K0,
+                                          const Eigen::MatrixXd& modes,
+                                          const Eigen::VectorXd& lambda, const Eigen::MatrixXd& L) {
+  const int k = static_cast<int>(modes.cols()), nl = static_cast<int>(L.cols());
+  Eigen::MatrixXd out(modes.rows(), k * nl);
+  if (nl == 0) return out;
+  // The pairs of [modes L] include those among the modes again; their cost is one more
+  // assembly per pair, small beside the factorization of K0 that all pairs share.
+  Eigen::MatrixXd psi(modes.rows(), k + nl);
+  psi << modes, L;
+  const Eigen::MatrixXd D = modal_derivatives(fem, K0, psi);
+  for (int l = 0; l < nl; ++l) {
+    const double lambda_s = L.col(l).dot(K0 * L.col(l));
+    for (int i = 0; i < k; ++i)
+      out.col(l * k + i) =
+          (lambda[0] * lambda[0] / (lambda[i] * lambda_s)) * D.col(pair_index(i, k + l));
   }
   return out;
 }

@@ -23,6 +23,15 @@ struct LoadVectors {
 LoadVectors static_load_vectors(const SparseMatrix& K0, const SparseMatrix& M,
                                 const Eigen::MatrixXd& forces, const std::string& what);
 
+// With modal derivatives: the derivatives of the k linear modes along each load vector s,
+// K0 Φ_is = −(∂K/∂u)[ψ_i] s, weighted as the modes' own pairs are with s counted as a mode whose
+// eigenvalue is its Rayleigh quotient λ_s = sᵀ K0 s (s is M-normalized): λ1² / (λ_i λ_s).
+// free DOFs × k·cols(L), load-major.
+Eigen::MatrixXd weighted_load_derivatives(const StvkFem<2>& fem, const SparseMatrix& K0,
+                                          const Eigen::MatrixXd& modes,
+                                          const Eigen::VectorXd& eigenvalues,
+                                          const Eigen::MatrixXd& L);
+
 // The size-`size` basis [L  P]: the first min(size, cols(L)) load vectors, then the mass-PCA
 // directions P of the candidates X after their components along L are removed. Taking L whole is
 // the limit of an ever larger weight on the load vectors in one mass-PCA, where any finite weight

@@ -603,7 +603,8 @@ BasisSpec Reader::read_basis(const toml::table& root, const std::filesystem::pat
     // The basis is reduced from the linear modes and, optionally, their pairwise derivatives.
     const long m = b.linear_modes;
     const long loads = b.load_vectors ? static_cast<long>(num_loads) : 0;
-    const long available = (b.modal_derivatives ? m + m * (m + 1) / 2 : m) + loads;
+    // With derivatives, each load vector brings its derivatives along the m modes too.
+    const long available = b.modal_derivatives ? m + m * (m + 1) / 2 + loads * (1 + m) : m + loads;
     if (b.size > available) {
       const int line = size ? size->line : (modes ? modes->line : line_of(*t));
       fail_at(line,
@@ -611,7 +612,9 @@ BasisSpec Reader::read_basis(const toml::table& root, const std::filesystem::pat
               "lower size{}",
               b.size, available, m,
               b.modal_derivatives ? "with modal derivatives" : "without modal derivatives",
-              loads > 0 ? fmt::format(" and {} load vector{}", loads, loads == 1 ? "" : "s") : "",
+              loads > 0 ? fmt::format(" and {} load vector{}{}", loads, loads == 1 ? "" : "s",
+                                      b.modal_derivatives ? " with their derivatives" : "")
+                        : "",
               b.modal_derivatives ? " or raise linear_modes"
                                   : ", raise linear_modes or set modal_derivatives = true");
     }
