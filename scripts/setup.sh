@@ -5,10 +5,12 @@ set -euo pipefail
 need=()
 have() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
 # clang-14 with its runtime libraries: the second compiler of the generated-code test and the
-# libFuzzer targets. clang-format and pyflakes3: scripts/lint.sh.
+# libFuzzer targets. clang-format and pyflakes3: scripts/lint.sh. GLFW, libepoxy, Dear ImGui, stb,
+# and Xvfb with Mesa's software OpenGL: examples/interactive and its headless test.
 for pkg in cmake ninja-build g++ libeigen3-dev libfmt-dev libspectra-dev libtomlplusplus-dev \
            libgtest-dev libbenchmark-dev gnuplot-nox nlohmann-json3-dev libcli11-dev clang-14 \
-           libclang-rt-14-dev clang-format pyflakes3; do
+           libclang-rt-14-dev clang-format pyflakes3 \
+           libglfw3-dev libepoxy-dev libimgui-dev libstb-dev xvfb xauth libgl1-mesa-dri; do
   have "$pkg" || need+=("$pkg")
 done
 python_ok=1

@@ -3,16 +3,17 @@
 # preset (build-asan/, RelWithDebInfo, no -march=native, no benchmarks), built and run with ctest.
 # Any sanitizer report fails the test it happens in. JOBS overrides the parallelism.
 #   scripts/test_sanitizers.sh          the whole suite
-#   scripts/test_sanitizers.sh --ci     all but the two tests that only drive outside compilers
-#                                       (render_compile, embed_example: the code they compile is
-#                                       not instrumented, so ASan adds nothing there but time)
+#   scripts/test_sanitizers.sh --ci     all but the three tests that only drive outside compilers
+#                                       (render_compile, embed_example, interactive_app: the code
+#                                       they compile is not instrumented, so ASan adds nothing
+#                                       there but time)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . scripts/lib/jinja_python.sh test_sanitizers
 exclude=()
 case "${1:-}" in
   "") ;;
-  --ci) exclude=(-E '^(render_compile|embed_example)$') ;;
+  --ci) exclude=(-E '^(render_compile|embed_example|interactive_app)$') ;;
   *) echo "usage: scripts/test_sanitizers.sh [--ci]" >&2; exit 2 ;;
 esac
 jobs="${JOBS:-$(nproc)}"

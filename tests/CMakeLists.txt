@@ -89,3 +89,9 @@ add_test(NAME embed_example
                  -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${PROJECT_BINARY_DIR}/embed_example
                  -DPYTHON=${Python3_EXECUTABLE} -P ${PROJECT_SOURCE_DIR}/tests/render/embed_example.cmake)
 set_tests_properties(embed_example PROPERTIES TIMEOUT 1200)
+# examples/interactive the same way, then a scripted session under Xvfb checked on its screenshots.
+add_test(NAME interactive_app
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${PROJECT_BINARY_DIR}/interactive_app
+                 -DPYTHON=${Python3_EXECUTABLE} -P ${PROJECT_SOURCE_DIR}/tests/interactive/interactive_app.cmake)
+set_tests_properties(interactive_app PROPERTIES TIMEOUT 1200 SKIP_REGULAR_EXPRESSION "interactive_app: SKIPPED")

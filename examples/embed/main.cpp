@@ -1,7 +1,7 @@
 // Embeds the generated cantilever solver: steps it through the scene's 2 s and prints the tip
 // displacement every 0.05 s. On top of the scene's loads (gravity, and a tip traction released at
 // t = 0.5 s) the app pushes the tip up with a hand of 5 N from t = 1.0 s to 1.2 s, through
-// stepper.set_user_force: a point force F at DOFs d becomes the reduced force Uᵀ F.
+// stepper.set_user_force: Model::point_force turns a force at a vertex into the reduced force Uᵀ F.
 #include <cmath>
 #include <cstdio>
 
@@ -35,30 +35,22 @@ int tip_vertex() {
 
 int main() {
   const int tip = tip_vertex();
-  // Column k of U at the tip's DOFs, from u = U e_k: the reduced force of a point force there.
+  // The reduced force Uᵀ F of 5 N upwards at the tip: from the tip's two rows of U only.
   Scalar hand[Model::r] = {};
-  {
-    static Scalar u[Model::kNumDofs];
-    const Scalar push_y = 5.0;  // N, upwards
-    for (int k = 0; k < Model::r; ++k) {
-      Scalar e[Model::r] = {};
-      e[k] = 1;
-      Model::displacement(e, u);
-      hand[k] = u[2 * tip + 1] * push_y;
-    }
-  }
+  const Scalar push[2] = {0.0, 5.0};  // N
+  Model::point_force(tip, push, hand);
 
   Model::Stepper stepper;
   const auto& s = stepper.settings();
   const int steps = 2000, every = 50;
-  static Scalar u[Model::kNumDofs];
   std::printf("# cantilever (r = %d, dt = %g s): tip vertex %d at (%g, %g)\n", Model::r, s.dt, tip,
               Model::rest_positions()[2 * tip], Model::rest_positions()[2 * tip + 1]);
   std::printf("# %8s %14s %14s %10s\n", "t [s]", "tip u_x [m]", "tip u_y [m]", "fallbacks");
   for (int n = 0; n <= steps; ++n) {
     if (n % every == 0) {
-      Model::displacement(stepper.q(), u);
-      std::printf("%10.3f %14.6e %14.6e %10d\n", stepper.time(), u[2 * tip], u[2 * tip + 1],
+      Scalar u[2];  // the tip's displacement alone, without reconstructing all of u
+      Model::vertex_displacements(&tip, 1, stepper.q(), u);
+      std::printf("%10.3f %14.6e %14.6e %10d\n", stepper.time(), u[0], u[1],
                   stepper.fallback_count());
     }
     if (n == steps) break;

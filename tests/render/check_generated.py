@@ -128,6 +128,14 @@ def driver(variants):
             if v["embed"]:
                 out.append("    { S u[M::kNumDofs]; M::displacement(q, u);")
                 out.append(f'      print<M>("{v["name"]} {pi} u", u, M::kNumDofs); }}')
+                # Chosen vertices only, and an index past the end (refused, zeros).
+                out.append("    { const int vs[4] = {0, M::kNumVertices - 1, M::kNumVertices / 2,"
+                           " M::kNumVertices}; S uv[4 * M::kDim];")
+                out.append("      const bool all = M::vertex_displacements(vs, 3, q, uv);")
+                out.append("      const bool past = M::vertex_displacements(vs + 3, 1, q, uv + 3 * M::kDim);")
+                out.append("      S flags[2] = {S(all), S(past)};")
+                out.append(f'      print<M>("{v["name"]} {pi} uv", uv, 4 * M::kDim);')
+                out.append(f'      print<M>("{v["name"]} {pi} uvok", flags, 2); }}')
         for ti, t in enumerate(v["times"]):
             if v["loads"]:
                 out.append(f"    M::external_force(S({t!r}), f);")
@@ -138,6 +146,12 @@ def driver(variants):
         if v["embed"]:
             out.append(f'    print<M>("{v["name"]} rest", M::rest_positions(), '
                        f'M::kNumVertices * M::kDim);')
+            out.append("    { S F[M::kDim] = {}; F[0] = S(1.5); F[1] = S(-0.5); S fp[2 * M::r];")
+            out.append("      const bool in = M::point_force(M::kNumVertices / 2, F, fp);")
+            out.append("      const bool out = M::point_force(-1, F, fp + M::r);")
+            out.append("      S flags[2] = {S(in), S(out)};")
+            out.append(f'      print<M>("{v["name"]} pf", fp, 2 * M::r);')
+            out.append(f'      print<M>("{v["name"]} pfok", flags, 2); }}')
             out.append("    { S tri[M::kNumTriangles * 3];")
             out.append("      for (int i = 0; i < M::kNumTriangles * 3; ++i) "
                        "tri[i] = S(M::triangles()[i]);")
@@ -330,6 +344,13 @@ def compare(cxx, variants, stdout):
                 u = [sum(m.U[i * r + k] * qs[k] for k in range(r))
                      for i in range(len(m.U) // r)]
                 expect(v, f"displacement at point {pi}", (n, p, "u"), u)
+                dim = m.dim
+                nv = len(m.U) // r // dim
+                chosen = [0, nv - 1, nv // 2]
+                uv = [u[dim * w + d] for w in chosen for d in range(dim)] + [0.0] * dim
+                expect(v, f"vertex_displacements at point {pi}", (n, p, "uv"), uv)
+                expect(v, f"vertex_displacements flags at point {pi}", (n, p, "uvok"),
+                       [1.0, 0.0], tol=0.0)
         if v["loads"]:
             for ti, t in enumerate(v["times"]):
                 ref = [0.0] * m.r
@@ -347,6 +368,13 @@ def compare(cxx, variants, stdout):
         if v["embed"]:
             expect(v, "rest_positions", (n, "rest"), m.rest_positions)
             expect(v, "triangles", (n, "tri"), [float(x) for x in m.elements], tol=0.0)
+            dim, r = m.dim, m.r
+            mid = len(m.U) // r // dim // 2
+            force = [1.5, -0.5] + [0.0] * (dim - 2)
+            pf = [sum(m.U[(dim * mid + d) * r + k] * force[d] for d in range(dim))
+                  for k in range(r)]
+            expect(v, "point_force", (n, "pf"), pf + [0.0] * r)
+            expect(v, "point_force flags", (n, "pfok"), [1.0, 0.0], tol=0.0)
         steps = got.get((n, "steps"))
         if not steps or steps[0] != 0 or not math.isfinite(steps[1]) or steps[1] == 0:
             bad.append(f"{cxx} {n}: 50 steps of its Stepper: {steps} (diverged count, q0)")
