@@ -26,6 +26,16 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 
+# The app runs where it is built: use the whole instruction set, as the stvkc build does (its
+# top-level CMakeLists.txt): the app without AVX-512 (g++ 12 warns inside Eigen's AVX-512 code),
+# the generated kernels' .cpp with it (STVKC_KERNEL_OPTIONS, no Eigen there). Without it the
+# kernels are SSE2 code: the app's r = 30 step is 2.6 times slower (tests/interactive measures).
+option(INTERACTIVE_NATIVE "Compile for this machine's instruction set (-march=native)" ON)
+if(INTERACTIVE_NATIVE)
+  add_compile_options(-march=native -mno-avx512f)
+  set(STVKC_KERNEL_OPTIONS -march=native)
+endif()
+
 # The same scene at three sizes, and a linear-modes basis beside the modal-derivative one, so that
 # the cost of r and the locking of linear modes can be seen side by side.
 stvk_add_model(cantilever_r5 SCENE cantilever.toml SIZE 5 NAME cantilever_r5)

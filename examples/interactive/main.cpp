@@ -148,7 +148,9 @@ int main(int argc, char** argv) {
     color_max = 0.25 * std::max(hi[0] - lo[0], hi[1] - lo[1]);
 
     using Clock = std::chrono::steady_clock;
-    const auto start = Clock::now();
+    // The real-time clock starts when the first frame is on screen: start-up (shader compiles,
+    // the first upload) is not lag.
+    auto start = Clock::now();
     auto last = start;
     double accum = 0;
     int fb_w = 0, fb_h = 0;
@@ -273,6 +275,7 @@ int main(int argc, char** argv) {
         ++shot;
       }
       glfwSwapBuffers(window);
+      if (frame == 0) start = last = Clock::now();
       // The frame limiter: vsync where there is one, the clock where there is none.
       const auto next = now + std::chrono::duration_cast<Clock::duration>(
                                   std::chrono::duration<double>(kFramePeriod));
