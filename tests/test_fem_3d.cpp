@@ -24,56 +24,6 @@ Shape::Positions skewed_tetrahedron() {
   return X;
 }
 
-// [0, lx] × [0, ly] × [0, lz] in nx × ny × nz cubes, each split into the six tetrahedra around its
-// main diagonal (a conforming mesh), every one positively oriented; interior vertices moved at
-// random by up to `jitter` of a cell so that the mesh has no special shapes.
-Mesh box_mesh(int nx, int ny, int nz, double lx, double ly, double lz, double jitter) {
-  Mesh m;
-  m.dim = 3;
-  m.source = "box";
-  const auto id = [&](int i, int j, int k) { return (k * (ny + 1) + j) * (nx + 1) + i; };
-  m.vertices.resize(3, (nx + 1) * (ny + 1) * (nz + 1));
-  const Eigen::VectorXd noise = testing::random_vector(3 * m.num_vertices(), jitter, 5);
-  for (int k = 0; k <= nz; ++k)
-    for (int j = 0; j <= ny; ++j)
-      for (int i = 0; i <= nx; ++i) {
-        const double cell[3] = {lx / nx, ly / ny, lz / nz};
-        const int at[3] = {i, j, k};
-        const bool interior = i > 0 && i < nx && j > 0 && j < ny && k > 0 && k < nz;
-        // Component by component: a fixed-size Vector3d into the dynamic matrix makes g++ 12
-        // warn falsely (-Warray-bounds) under -march=native, as fem_test_util.hpp's vec2 says.
-        for (int d = 0; d < 3; ++d)
-          m.vertices(d, id(i, j, k)) =
-              cell[d] * at[d] + (interior ? noise[3 * id(i, j, k) + d] * cell[d] : 0.0);
-      }
-  // The six paths from corner 0 to corner 7 of a cube, one tetrahedron each.
-  const int paths[6][2] = {{1, 2}, {2, 1}, {0, 2}, {2, 0}, {0, 1}, {1, 0}};
-  std::vector<Eigen::Vector4i> tets;
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i)
-        for (const auto& path : paths) {
-          int c[3] = {i, j, k};
-          const int a = 3 - path[0] - path[1];  // the axis stepped first
-          Eigen::Vector4i t;
-          t[0] = id(c[0], c[1], c[2]);
-          c[a] += 1;
-          t[1] = id(c[0], c[1], c[2]);
-          c[path[0]] += 1;
-          t[2] = id(c[0], c[1], c[2]);
-          c[path[1]] += 1;
-          t[3] = id(c[0], c[1], c[2]);
-          Shape::Positions X;
-          for (int v = 0; v < 4; ++v) X.col(v) = m.vertices.col(t[v]);
-          if (element_geometry<3>(X, 1.0).signed_det < 0) std::swap(t[2], t[3]);
-          tets.push_back(t);
-        }
-  m.elements.resize(4, static_cast<long>(tets.size()));
-  for (std::size_t e = 0; e < tets.size(); ++e) m.elements.col(static_cast<long>(e)) = tets[e];
-  m.element_lines.assign(m.num_elements(), 0);
-  return m;
-}
-
 Material material() {
   Material m;
   m.youngs_modulus = 1e6;
@@ -156,7 +106,7 @@ TEST(Element3d, GeometryHasTheVolumeAndReproducesLinearFields) {
 }
 
 TEST(StvkFem3d, BoxMeshIsPositivelyOrientedAndFillsTheBox) {
-  const Mesh mesh = box_mesh(3, 2, 2, 1.5, 1.0, 0.8, 0.15);
+  const Mesh mesh = testing::box_mesh(3, 2, 2, 1.5, 1.0, 0.8, 0.15);
   const StvkFem<3> fem(mesh, material(), {});
   double volume = 0;
   for (const auto& g : fem.geometry()) {
@@ -167,7 +117,7 @@ TEST(StvkFem3d, BoxMeshIsPositivelyOrientedAndFillsTheBox) {
 }
 
 TEST(StvkFem3d, GlobalForceAndStiffnessMatchCentralDifferences) {
-  const Mesh mesh = box_mesh(2, 1, 1, 1.0, 0.5, 0.5, 0.0);
+  const Mesh mesh = testing::box_mesh(2, 1, 1, 1.0, 0.5, 0.5, 0.0);
   const StvkFem<3> fem(mesh, material(), {0, 1, 2, 4, 5});
   const Eigen::VectorXd u = fem.dofs().expand(testing::random_vector(fem.num_free(), 0.1, 3));
   Eigen::VectorXd f;
@@ -190,7 +140,7 @@ TEST(StvkFem3d, GlobalForceAndStiffnessMatchCentralDifferences) {
 // A uniform deformation of any tetrahedral mesh: the analytic stress in every element and
 // equilibrium at every interior vertex.
 TEST(StvkFem3d, PatchTestUniformDeformationGivesAnalyticStress) {
-  const Mesh mesh = box_mesh(3, 3, 2, 1.5, 1.0, 0.8, 0.15);
+  const Mesh mesh = testing::box_mesh(3, 3, 2, 1.5, 1.0, 0.8, 0.15);
   const StvkFem<3> fem(mesh, material(), {});
   Eigen::Matrix3d F;
   F << 1.3, 0.2, -0.1,  //
@@ -222,7 +172,7 @@ TEST(StvkFem3d, PatchTestUniformDeformationGivesAnalyticStress) {
 }
 
 TEST(StvkFem3d, ConsistentAndLumpedMassCarryTheTotalMass) {
-  const Mesh mesh = box_mesh(2, 2, 1, 1.0, 1.0, 0.5, 0.1);
+  const Mesh mesh = testing::box_mesh(2, 2, 1, 1.0, 1.0, 0.5, 0.1);
   const Material mat = material();
   const StvkFem<3> fem(mesh, mat, {});
   const double total = mat.density * 1.0 * 1.0 * 0.5;

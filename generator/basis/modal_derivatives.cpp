@@ -7,7 +7,8 @@
 
 namespace stvkc {
 
-Eigen::MatrixXd modal_derivatives(const StvkFem<2>& fem, const SparseMatrix& K0,
+template <int Dim>
+Eigen::MatrixXd modal_derivatives(const StvkFem<Dim>& fem, const SparseMatrix& K0,
                                   const Eigen::MatrixXd& modes) {
   const DofMap& dofs = fem.dofs();
   const Eigen::MatrixXd rhs_all = stiffness_derivatives(fem, dofs.expand_rows(modes));
@@ -18,5 +19,10 @@ Eigen::MatrixXd modal_derivatives(const StvkFem<2>& fem, const SparseMatrix& K0,
     fail("modal derivatives: K0 cannot be factorized; is the model constrained?");
   return solver.solve(rhs);
 }
+
+template Eigen::MatrixXd modal_derivatives<2>(const StvkFem<2>&, const SparseMatrix&,
+                                              const Eigen::MatrixXd&);
+template Eigen::MatrixXd modal_derivatives<3>(const StvkFem<3>&, const SparseMatrix&,
+                                              const Eigen::MatrixXd&);
 
 }  // namespace stvkc

@@ -8,7 +8,9 @@
 namespace stvkc {
 
 // modes: free DOFs × k. Returns free DOFs × k(k+1)/2 in pair order p(i, j) = j(j+1)/2 + i.
-Eigen::MatrixXd modal_derivatives(const StvkFem<2>& fem, const SparseMatrix& K0,
+// Instantiated for Dim = 2 and 3.
+template <int Dim>
+Eigen::MatrixXd modal_derivatives(const StvkFem<Dim>& fem, const SparseMatrix& K0,
                                   const Eigen::MatrixXd& modes);
 
 }  // namespace stvkc

@@ -9,7 +9,8 @@
 namespace stvkc {
 
 // For the columns ψ_0 … ψ_{k−1} of Psi (all DOFs × k): column p(i, j) (pair order, i ≤ j) of the
-// result is (∂K/∂u)[ψ_i] ψ_j over all DOFs.
-Eigen::MatrixXd stiffness_derivatives(const StvkFem<2>& fem, const Eigen::MatrixXd& Psi);
+// result is (∂K/∂u)[ψ_i] ψ_j over all DOFs. Instantiated for Dim = 2 and 3.
+template <int Dim>
+Eigen::MatrixXd stiffness_derivatives(const StvkFem<Dim>& fem, const Eigen::MatrixXd& Psi);
 
 }  // namespace stvkc

@@ -17,17 +17,22 @@
 
 namespace stvkc {
 
-Eigen::Matrix3d feature_factor(const Lame& l) {
-  Eigen::Matrix3d W;
-  W << l.mu + 0.5 * l.lambda, 0.5 * l.lambda, 0.0,  //
-      0.5 * l.lambda, l.mu + 0.5 * l.lambda, 0.0,   //
-      0.0, 0.0, 2.0 * l.mu;
-  Eigen::LLT<Eigen::Matrix3d> llt(W);
+template <int Dim>
+Eigen::Matrix<double, kFeatures<Dim>, kFeatures<Dim>> feature_factor(const Lame& l) {
+  constexpr int NF = kFeatures<Dim>;
+  Eigen::Matrix<double, NF, NF> W = Eigen::Matrix<double, NF, NF>::Zero();
+  W.template topLeftCorner<Dim, Dim>().setConstant(0.5 * l.lambda);
+  W.template topLeftCorner<Dim, Dim>().diagonal().array() += l.mu;
+  W.template bottomRightCorner<NF - Dim, NF - Dim>().diagonal().setConstant(2.0 * l.mu);
+  Eigen::LLT<Eigen::Matrix<double, NF, NF>> llt(W);
   if (llt.info() != Eigen::Success)
     fail("the material metric is not positive definite (μ = {}, λ = {}); check the Poisson ratio",
          l.mu, l.lambda);
   return llt.matrixU();  // Lᵀ
 }
+
+template Eigen::Matrix3d feature_factor<2>(const Lame&);
+template Eigen::Matrix<double, 6, 6> feature_factor<3>(const Lame&);
 
 namespace {
 
@@ -35,43 +40,71 @@ struct Partial {
   Eigen::MatrixXd K0, T3, T4;  // T4: lower triangle only
 };
 
+// The off-diagonal entries (c, d), c < d, in feature order: 2D (0, 1); 3D (1, 2), (0, 2), (0, 1).
+template <int Dim>
+constexpr std::array<std::array<int, 2>, kFeatures<Dim> - Dim> shear_entries() {
+  if constexpr (Dim == 2) {
+    return {{{0, 1}}};
+  } else {
+    return {{{1, 2}, {0, 2}, {0, 1}}};
+  }
+}
+
 // Features of L_i (columns of PhiL) and H_ij (columns of PhiH) for the elements [begin, end).
-void accumulate_chunk(const StvkFem<2>& fem, const Eigen::MatrixXd& U, int begin, int end,
-                      int block, const Eigen::Matrix3d& LT, Partial& out, std::atomic<long>& done) {
+template <int Dim>
+void accumulate_chunk(const StvkFem<Dim>& fem, const Eigen::MatrixXd& U, int begin, int end,
+                      int block, const Eigen::Matrix<double, kFeatures<Dim>, kFeatures<Dim>>& LT,
+                      Partial& out, std::atomic<long>& done) {
+  constexpr int NF = kFeatures<Dim>;
+  constexpr auto kShear = shear_entries<Dim>();
   const int r = static_cast<int>(U.cols()), P = num_pairs(r);
   out.K0 = Eigen::MatrixXd::Zero(r, r);
   out.T3 = Eigen::MatrixXd::Zero(r, P);
   out.T4 = Eigen::MatrixXd::Zero(P, P);
-  Eigen::MatrixXd PhiL(3 * block, r), PhiH(3 * block, P);
-  Eigen::Matrix<double, 4, Eigen::Dynamic> G(4, r);
-  Eigen::Matrix<double, 3, Eigen::Dynamic> raw(3, std::max(r, P));
+  Eigen::MatrixXd PhiL(NF * block, r), PhiH(NF * block, P);
+  Eigen::Matrix<double, Dim * Dim, Eigen::Dynamic> G(Dim * Dim, r);
+  Eigen::Matrix<double, NF, Eigen::Dynamic> raw(NF, std::max(r, P));
+  // G(c + Dim d, i) = G_i[c][d] (mode_gradients' column-major blocks).
+  const auto at = [](int c, int d) { return c + Dim * d; };
   for (int b0 = begin; b0 < end; b0 += block) {
     const int nb = std::min(block, end - b0);
     for (int b = 0; b < nb; ++b) {
       const int e = b0 + b;
-      mode_gradients<2>(fem, U, e, G);  // rows: G00, G10, G01, G11
+      mode_gradients<Dim>(fem, U, e, G);
       const double s = std::sqrt(fem.geometry()[e].volume);
       for (int i = 0; i < r; ++i) {
-        raw(0, i) = G(0, i);
-        raw(1, i) = G(3, i);
-        raw(2, i) = 0.5 * (G(2, i) + G(1, i));
-      }
-      PhiL.middleRows(3 * b, 3) = s * LT * raw.leftCols(r);
-      // H_ij = ¼ (G_iᵀ G_j + G_jᵀ G_i): (GᵢᵀGⱼ)_cd = Σ_m G_i[m][c] G_j[m][d].
-      for (int j = 0; j < r; ++j) {
-        const double j00 = G(0, j), j10 = G(1, j), j01 = G(2, j), j11 = G(3, j);
-        for (int i = 0; i <= j; ++i) {
-          const double i00 = G(0, i), i10 = G(1, i), i01 = G(2, i), i11 = G(3, i);
-          const int p = pair_index(i, j);
-          raw(0, p) = 0.5 * (i00 * j00 + i10 * j10);
-          raw(1, p) = 0.5 * (i01 * j01 + i11 * j11);
-          raw(2, p) = 0.25 * (i00 * j01 + i10 * j11 + j00 * i01 + j10 * i11);
+        for (int c = 0; c < Dim; ++c) raw(c, i) = G(at(c, c), i);
+        for (int k = 0; k < NF - Dim; ++k) {
+          const auto [c, d] = kShear[k];
+          raw(Dim + k, i) = 0.5 * (G(at(c, d), i) + G(at(d, c), i));
         }
       }
-      PhiH.middleRows(3 * b, 3) = s * LT * raw.leftCols(P);
+      PhiL.middleRows(NF * b, NF) = s * LT * raw.leftCols(r);
+      // H_ij = ¼ (G_iᵀ G_j + G_jᵀ G_i): (GᵢᵀGⱼ)_cd = Σ_m G_i[m][c] G_j[m][d]. Each sum starts from
+      // its first product (not from zero) and runs over m in order.
+      for (int j = 0; j < r; ++j) {
+        const auto gj = G.col(j);
+        for (int i = 0; i <= j; ++i) {
+          const auto gi = G.col(i);
+          const int p = pair_index(i, j);
+          for (int c = 0; c < Dim; ++c) {
+            double sum = gi[at(0, c)] * gj[at(0, c)];
+            for (int m = 1; m < Dim; ++m) sum += gi[at(m, c)] * gj[at(m, c)];
+            raw(c, p) = 0.5 * sum;
+          }
+          for (int k = 0; k < NF - Dim; ++k) {
+            const auto [c, d] = kShear[k];
+            double sum = gi[at(0, c)] * gj[at(0, d)];
+            for (int m = 1; m < Dim; ++m) sum += gi[at(m, c)] * gj[at(m, d)];
+            for (int m = 0; m < Dim; ++m) sum += gj[at(m, c)] * gi[at(m, d)];
+            raw(Dim + k, p) = 0.25 * sum;
+          }
+        }
+      }
+      PhiH.middleRows(NF * b, NF) = s * LT * raw.leftCols(P);
     }
-    const auto L = PhiL.topRows(3 * nb);
-    const auto H = PhiH.topRows(3 * nb);
+    const auto L = PhiL.topRows(NF * nb);
+    const auto H = PhiH.topRows(NF * nb);
     out.K0.selfadjointView<Eigen::Lower>().rankUpdate(L.transpose());
     out.T3.noalias() += L.transpose() * H;
     out.T4.selfadjointView<Eigen::Lower>().rankUpdate(H.transpose());
@@ -89,11 +122,12 @@ double mean_of_three(double a, double b, double c) {
 
 }  // namespace
 
-Coefficients compute_coefficients(const StvkFem<2>& fem, const Eigen::MatrixXd& U,
+template <int Dim>
+Coefficients compute_coefficients(const StvkFem<Dim>& fem, const Eigen::MatrixXd& U,
                                   const CoefficientOptions& options) {
   const int r = static_cast<int>(U.cols()), P = num_pairs(r);
   const int ne = fem.mesh().num_elements();
-  const Eigen::Matrix3d LT = feature_factor(fem.lame());
+  const auto LT = feature_factor<Dim>(fem.lame());
   const int block = std::max(1, options.block_elements);
 
   std::vector<Partial> partials(kChunks);
@@ -109,7 +143,7 @@ Coefficients compute_coefficients(const StvkFem<2>& fem, const Eigen::MatrixXd& 
       for (int c; (c = next++) < kChunks;) {
         const int begin = static_cast<int>(static_cast<long>(ne) * c / kChunks);
         const int end = static_cast<int>(static_cast<long>(ne) * (c + 1) / kChunks);
-        accumulate_chunk(fem, U, begin, end, block, LT, partials[c], done);
+        accumulate_chunk<Dim>(fem, U, begin, end, block, LT, partials[c], done);
       }
     } catch (...) {  // bad_alloc on a huge r: rethrown on the calling thread
       std::lock_guard<std::mutex> lock(error_mutex);
@@ -166,5 +200,10 @@ Coefficients compute_coefficients(const StvkFem<2>& fem, const Eigen::MatrixXd& 
   }
   return out;
 }
+
+template Coefficients compute_coefficients<2>(const StvkFem<2>&, const Eigen::MatrixXd&,
+                                              const CoefficientOptions&);
+template Coefficients compute_coefficients<3>(const StvkFem<3>&, const Eigen::MatrixXd&,
+                                              const CoefficientOptions&);
 
 }  // namespace stvkc

@@ -25,14 +25,21 @@ struct CoefficientOptions {
 // the result does not depend on the number of threads.
 inline constexpr int kChunks = 4;
 
-// U: all DOFs × r (constrained rows zero).
-Coefficients compute_coefficients(const StvkFem<2>& fem, const Eigen::MatrixXd& U,
+// U: all DOFs × r (constrained rows zero). Instantiated for Dim = 2 and 3.
+template <int Dim>
+Coefficients compute_coefficients(const StvkFem<Dim>& fem, const Eigen::MatrixXd& U,
                                   const CoefficientOptions& options = {});
 
-// The 3-number feature map of a symmetric 2 × 2 tensor A = (A11, A22, A12) in 2D: φ(A) = √V Lᵀ a
-// with L the Cholesky factor of the material metric W (V⟨A, B⟩ = V aᵀ W b). Three numbers instead
-// of the four of the seed's form, and no signed weights for λ < 0: W is positive definite for
-// every admissible Poisson ratio (its eigenvalues are μ, 2μ and μ + λ).
-Eigen::Matrix3d feature_factor(const Lame& lame);
+// Numbers per symmetric Dim × Dim tensor: the diagonal, then the off-diagonal (c, d), c < d.
+template <int Dim>
+inline constexpr int kFeatures = Dim*(Dim + 1) / 2;
+
+// The feature map of a symmetric tensor A, a = (A11, A22, A12) in 2D and (A11, A22, A33, A23,
+// A13, A12) in 3D: φ(A) = √V Lᵀ a with L the Cholesky factor of the material metric W
+// (V⟨A, B⟩ = V aᵀ W b, W = (μ I + λ/2 J) ⊕ 2μ I). Three numbers in 2D (six in 3D) instead of the
+// four (nine) of the seed's form, and no signed weights for λ < 0: W is positive definite for
+// every admissible Poisson ratio (its eigenvalues are μ, 2μ and μ + λ in 2D, μ + 3λ/2 in 3D).
+template <int Dim>
+Eigen::Matrix<double, kFeatures<Dim>, kFeatures<Dim>> feature_factor(const Lame& lame);
 
 }  // namespace stvkc
