@@ -266,6 +266,8 @@ int main(int argc, char** argv) {
 
       while (shot < static_cast<int>(script.screenshots.size()) &&
              script.screenshots[shot] == frame) {
+        // A screenshot pauses the clock: the PNG encoding is no part of the simulation's pace.
+        const auto paused = Clock::now();
         const std::string file = fmt::format("frame_{:04d}.png", frame);
         if (!save_screenshot((std::filesystem::path(script.out_dir) / file).string(), fb_w, fb_h)) {
           fmt::print(stderr, "interactive: cannot write {} in {}\n", file, script.out_dir);
@@ -273,15 +275,23 @@ int main(int argc, char** argv) {
         }
         shot_files.push_back(file);
         ++shot;
+        const auto pause = Clock::now() - paused;
+        start += pause;
+        last += pause;
       }
       glfwSwapBuffers(window);
-      if (frame == 0) start = last = Clock::now();
+      if (frame == 0) {
+        start = last = Clock::now();
+        stats.sim = stats.lag = accum = 0;  // what frame 0 stepped is before the clock started
+      }
       // The frame limiter: vsync where there is one, the clock where there is none.
       const auto next = now + std::chrono::duration_cast<Clock::duration>(
                                   std::chrono::duration<double>(kFramePeriod));
       std::this_thread::sleep_until(next);
     }
-    stats.wall = std::chrono::duration<double>(Clock::now() - start).count();
+    // Up to the last frame's stepping, which is what the simulated time and the lag account for
+    // (sim + lag + what was left over = wall, exactly).
+    stats.wall = std::chrono::duration<double>(last - start).count();
 
     if (script.frames > 0) {
       const AppModel& m = *models[current];

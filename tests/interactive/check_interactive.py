@@ -133,8 +133,9 @@ def main():
     print(f"check_interactive: {s['model']} (r = {s['r']}), {s['frames']} frames in "
           f"{s['wall_seconds']:.2f} s; step {s['step_us_median']:.2f} us, frame "
           f"{s['frame_ms_median']:.2f} ms, {s['steps_per_frame_median']} steps per frame")
-    # 1. Drawn where it should be: the clamped quarter of the rest box hardly moves under gravity.
-    clamp = [(x, y) for x in range(int(x0) + 2, int(x0 + 0.25 * (x1 - x0)))
+    # 1. Drawn where it should be: the tenth of the rest box at the clamp hardly moves under
+    # gravity (farther out the sag empties the top rows: 95% filled over a quarter, measured).
+    clamp = [(x, y) for x in range(int(x0) + 2, int(x0 + 0.1 * (x1 - x0)))
              for y in range(int(y0) + 2, int(y1) - 1)]
     filled = sum((p in before) for p in clamp) / max(1, len(clamp))
     check(filled > 0.95, f"the model fills its rest box at the clamp ({filled:.1%} of "
@@ -163,7 +164,7 @@ def main():
                                   f"({settled} pixels differ, against {moved} during the drag)")
     # 3. Real time.
     pace = s["sim_seconds"] + s["lag_seconds"]
-    check(abs(pace - s["wall_seconds"]) < 0.05 + 2 * s["dt"],
+    check(abs(pace - s["wall_seconds"]) < 2 * s["dt"],
           f"simulated time + lag ({pace:.3f} s) is the wall time ({s['wall_seconds']:.3f} s)")
     check(s["lag_seconds"] < 0.05 * s["wall_seconds"],
           f"the simulation kept pace (lag {s['lag_seconds']:.3f} s)")
