@@ -455,7 +455,7 @@ TEST_F(BadInput, BadBasisFiles) {
   write("s.toml", scene + "orthonormalize = false\n");
   expect_error("precompute s.toml -o m.json", {"u.txt: basis vector 1 is linearly dependent"});
   fs::remove(dir_ / "u.txt");
-  expect_error("precompute s.toml -o m.json", {"u.txt: cannot read the basis file"});
+  expect_error("precompute s.toml -o m.json", {"u.txt: basis file not found"});
 }
 
 // ---- model files -----------------------------------------------------------------------------
@@ -476,9 +476,9 @@ TEST_F(BadInput, ModelOfAnotherVersionOrTruncated) {
   write("m.bin", edited);
   expect_model_error({"m.bin: the payload does not match the SHA-256 in m.json"});
   fs::remove(dir_ / "m.bin");
-  expect_model_error({"m.json: the model payload", "is missing"});
+  expect_model_error({"m.bin: model payload not found", "keep it beside m.json"});
   expect_error("simulate beam.toml --reduced --model none.json -o t.csv",
-               {"none.json: cannot read the model file"});
+               {"none.json: model file not found"});
   write("m.json", header);
   write("m.bin", payload);
   expect_error("precompute m.json --size 9 -o cut.json",

@@ -109,7 +109,7 @@ TEST(ModelFile, RefusesTruncatedEditedAndForeignFiles) {
   fs::remove(dir / "m.bin");
   spit(dir / "m.json", header);
   expect_read_error(dir / "m.json", "payload");
-  expect_read_error(dir / "missing.json", "cannot read the model file");
+  expect_read_error(dir / "missing.json", "model file not found");
 }
 
 // One precompute at the largest r serves every smaller r.

@@ -255,7 +255,7 @@ TEST(SceneRead, FolderIsNotAScene) {
     read_scene(folder);
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_TRUE(contains(e.what(), "not a file"));
+    EXPECT_TRUE(contains(e.what(), "is a directory, not a scene file"));
   }
 }
 

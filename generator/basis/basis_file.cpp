@@ -4,11 +4,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 #include <vector>
 
 #include "common/error.hpp"
+#include "common/input_file.hpp"
 
 namespace stvkc {
 
@@ -73,11 +73,14 @@ Eigen::MatrixXd parse_basis(const std::string& text, const std::string& name, co
 
 Eigen::MatrixXd read_basis_file(const std::filesystem::path& file, const std::string& name,
                                 const DofMap& dofs) {
-  std::ifstream in(file);
-  if (!in) fail("{}: cannot read the basis file (looked at {})", name, file.string());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_basis(ss.str(), name, dofs);
+  InputFile in;
+  in.path = file;
+  in.display = name;
+  in.what = "basis file";
+  in.fix = "check basis.file in the scene";
+  in.limit = kMaxBasisBytes;
+  if (file.string() != name) in.looked_at = fmt::format("(looked at {})", file.string());
+  return parse_basis(read_input_file(in), name, dofs);
 }
 
 }  // namespace stvkc

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "common/error.hpp"
+#include "common/input_file.hpp"
 
 namespace stvkc {
 
@@ -87,10 +88,11 @@ std::string sha256_hex(const void* data, size_t size) {
 }
 
 std::string sha256_file(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) fail("{}: cannot read the file", file.string());
-  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
-                                std::istreambuf_iterator<char>());
+  InputFile in;
+  in.path = file;
+  in.display = file.string();
+  in.limit = kMaxMeshBytes;  // scenes and meshes are what is hashed
+  const std::string bytes = read_input_file(in);
   return sha256_hex(bytes.data(), bytes.size());
 }
 

@@ -2,13 +2,10 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <sstream>
 #include <system_error>
 
 #include "common/error.hpp"
+#include "common/input_file.hpp"
 #include "mesh/mesh_gmsh.hpp"
 #include "mesh/mesh_triangle.hpp"
 
@@ -20,27 +17,20 @@ std::string looked_at(const std::filesystem::path& file, const std::string& disp
   std::error_code ec;
   const auto absolute = std::filesystem::absolute(file, ec);
   const std::string shown = ec ? file.string() : absolute.lexically_normal().string();
-  return shown == display_name ? std::string() : fmt::format(" (looked for {})", shown);
+  return shown == display_name ? std::string() : fmt::format("(looked for {})", shown);
 }
 
 }  // namespace
 
 std::string read_mesh_text(const std::filesystem::path& file, const std::string& display_name) {
-  std::error_code ec;
-  if (!std::filesystem::exists(file, ec))
-    fail("{}: mesh file not found{}; check the mesh path in the scene", display_name,
-         looked_at(file, display_name));
-  if (std::filesystem::is_directory(file, ec))
-    fail("{}: is a directory, not a mesh file{}; check the mesh path in the scene", display_name,
-         looked_at(file, display_name));
-  std::ifstream in(file, std::ios::binary);
-  if (!in)
-    fail("{}: cannot open the mesh file ({}){}; check its permissions", display_name,
-         std::strerror(errno), looked_at(file, display_name));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) fail("{}: cannot read the mesh file; check the disk and the file", display_name);
-  return std::move(text).str();
+  InputFile in;
+  in.path = file;
+  in.display = display_name;
+  in.what = "mesh file";
+  in.fix = "check the mesh path in the scene";
+  in.limit = kMaxMeshBytes;
+  in.looked_at = looked_at(file, display_name);
+  return read_input_file(in);
 }
 
 Mesh read_mesh(const std::filesystem::path& file, const std::string& display_name) {

@@ -19,6 +19,7 @@
 
 #include "common/cxx_name.hpp"
 #include "common/error.hpp"
+#include "common/input_file.hpp"
 #include "common/pairs.hpp"
 #include "common/sha256.hpp"
 #include "scene/scene.hpp"
@@ -161,8 +162,13 @@ namespace {
 class ModelReader {
  public:
   explicit ModelReader(const std::filesystem::path& header) : file_(header.string()) {
-    std::ifstream in(header);
-    if (!in) fail("{}: cannot read the model file", file_);
+    InputFile in;
+    in.path = header;
+    in.display = file_;
+    in.what = "model file";
+    in.fix = "run stvkc precompute SCENE -o NAME.json first";
+    in.limit = kMaxModelHeaderBytes;
+    const std::string text = read_input_file(in);
     try {
       // A container that starts at parser depth d nests d + 1 deep (the root object is 1).
       const Json::parser_callback_t depth_limit = [this](int depth, Json::parse_event_t event,
@@ -174,7 +180,7 @@ class ModelReader {
                kMaxHeaderDepth);
         return true;
       };
-      j_ = Json::parse(in, depth_limit);
+      j_ = Json::parse(text, depth_limit);
     } catch (const nlohmann::json::parse_error& e) {
       fail("{}: not a valid model header (JSON error at byte {}); re-run stvkc precompute", file_,
            e.byte);
@@ -286,12 +292,21 @@ class ModelReader {
     const auto sha = get<std::string>(payload, "sha256");
     arrays_ = &object(payload, "arrays");
     const std::filesystem::path bin = header.parent_path() / name;
-    std::ifstream b(bin, std::ios::binary);
-    if (!b)
-      fail("{}: the model payload {} is missing; keep it beside the header", file_, bin.string());
-    std::stringstream ss;
-    ss << b.rdbuf();
-    bytes_ = ss.str();
+    InputFile in;
+    in.path = bin;
+    in.display = bin.string();
+    in.what = "model payload";
+    in.fix = fmt::format("keep it beside {} (payload.file names it)", file_);
+    in.limit = kMaxModelPayloadBytes;
+    // Before reading: a payload far larger than the header says is refused without loading it.
+    std::error_code ec;
+    if (const auto size = std::filesystem::file_size(bin, ec);
+        !ec && size != expected && size <= input_limit(in.limit))
+      fail(
+          "{}: the payload has {} bytes but the header says {}; the file is truncated or was "
+          "replaced: re-run stvkc precompute",
+          bin.string(), size, expected);
+    bytes_ = read_input_file(in);
     if (bytes_.size() != expected)
       fail(
           "{}: the payload has {} bytes but the header says {}; the file is truncated or was "

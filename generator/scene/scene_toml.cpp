@@ -20,6 +20,7 @@
 
 #include "common/cxx_name.hpp"
 #include "common/error.hpp"
+#include "common/input_file.hpp"
 #include "scene/toml_text_check.hpp"
 
 namespace stvkc {
@@ -660,18 +661,14 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file_for_m
 
 Scene read_scene(const std::filesystem::path& file) {
   std::error_code ec;
-  if (std::filesystem::exists(file, ec) && !std::filesystem::is_regular_file(file, ec)) {
-    fail("{}: not a file; pass the path of a scene.toml", file.string());
-  }
-  if (!std::filesystem::is_regular_file(file, ec)) {
-    fail("{}: scene file not found (looked for {}); pass the path of a scene.toml", file.string(),
-         std::filesystem::absolute(file, ec).string());
-  }
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in) fail("{}: cannot read the scene file", file.string());
-  return parse_scene(text.str(), file);
+  InputFile in;
+  in.path = file;
+  in.display = file.string();
+  in.what = "scene file";
+  in.fix = "pass the path of a scene.toml";
+  in.limit = kMaxSceneBytes;
+  in.looked_at = fmt::format("(looked for {})", std::filesystem::absolute(file, ec).string());
+  return parse_scene(read_input_file(in), file);
 }
 
 }  // namespace stvkc

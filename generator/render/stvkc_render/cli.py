@@ -16,7 +16,7 @@ import re
 import sys
 import tomllib
 
-from . import context, data_files, emit, forms, literals, model_file
+from . import context, data_files, emit, forms, input_file, literals, model_file
 
 
 def default_templates_dir():
@@ -83,10 +83,12 @@ def plan(path, form_requested, size=None):
     if path.endswith(".json"):
         return _plan_model(path, form_requested, size)
     try:
-        with open(path, "rb") as f:
-            scene = tomllib.load(f)
-    except FileNotFoundError:
-        raise model_file.ModelFileError(f"{path}: no such scene file") from None
+        scene = tomllib.loads(input_file.read(path, "scene file", "pass the path of a scene.toml",
+                                              input_file.MAX_SCENE_BYTES).decode("utf-8"))
+    except input_file.InputFileError as e:
+        raise model_file.ModelFileError(str(e)) from None
+    except UnicodeDecodeError as e:
+        raise model_file.ModelFileError(f"{path}: not UTF-8 at byte {e.start}") from None
     except tomllib.TOMLDecodeError as e:
         raise model_file.ModelFileError(f"{path}: not valid TOML ({e})") from None
     folder = os.path.dirname(os.path.abspath(path))
@@ -125,11 +127,13 @@ def plan(path, form_requested, size=None):
 def _plan_model(path, form_requested, size):
     """The plan of an existing model file (header only; the payload is checked when rendering)."""
     try:
-        with open(path, encoding="utf-8") as f:
-            h = json.load(f)
+        h = json.loads(input_file.read(path, "model file", "run `stvkc precompute` first",
+                                       input_file.MAX_MODEL_HEADER_BYTES).decode("utf-8-sig"))
         name, r, codegen = h["name"], h["r"], h["codegen"]
         payload = os.path.join(os.path.dirname(path), h["payload"]["file"])
-    except (OSError, ValueError, KeyError, TypeError) as e:
+    except input_file.InputFileError as e:
+        raise model_file.ModelFileError(str(e)) from None
+    except (OSError, ValueError, KeyError, TypeError, RecursionError) as e:
         raise model_file.ModelFileError(f"{path}: not a readable model header ({e})") from None
     r = min(size, r) if size else r
     form, _ = forms.choose_form(form_requested or codegen["form"], r)
@@ -178,7 +182,7 @@ def main(argv=None):
         model = model_file.load(args.model)
         files, ctx = render(model, args.form or model.form, args.scalar or model.scalar,
                             args.name, args.templates)
-    except model_file.ModelFileError as e:
+    except (model_file.ModelFileError, input_file.InputFileError) as e:
         print(f"stvkc_render: error: {e}", file=sys.stderr)
         return 1
     except literals.LiteralError as e:

@@ -11,7 +11,7 @@ import re
 import struct
 from dataclasses import dataclass, field
 
-from . import data_files
+from . import data_files, input_file
 
 FORMAT = "stvkc-model"
 FORMAT_VERSION = 1
@@ -185,12 +185,10 @@ def _check_strings(path, node):
 
 def _parse_header(path):
     try:
-        with open(path, "rb") as f:
-            raw = f.read()
-    except FileNotFoundError:
-        _fail(path, "no such file; run `stvkc precompute SCENE -o NAME.json` first")
-    except OSError as e:
-        _fail(path, f"cannot read: {e.strerror}")
+        raw = input_file.read(path, "model file", "run `stvkc precompute SCENE -o NAME.json` "
+                              "first", input_file.MAX_MODEL_HEADER_BYTES)
+    except input_file.InputFileError as e:
+        raise ModelFileError(str(e)) from None
     try:
         text = raw.decode("utf-8-sig")  # a BOM is skipped, as nlohmann::json does
     except UnicodeDecodeError as e:
@@ -365,11 +363,16 @@ def _read_payload(path, h):
     size = _int(path, payload, "bytes", "payload.", lo=0, hi=2**64 - 1)
     digest = _get(path, payload, "sha256", (str,), "payload.")
     directory = _get(path, payload, "arrays", (dict,), "payload.")
+    # The size before reading: a payload far larger than the header says is not loaded.
+    on_disk = os.path.getsize(bin_path) if os.path.isfile(bin_path) else size
+    if on_disk != size and on_disk <= input_file.limit(input_file.MAX_MODEL_PAYLOAD_BYTES):
+        _fail(bin_path, f"payload is {on_disk} bytes, the header {path} says {size}; the "
+                        f"payload is truncated or from another run: rerun `stvkc precompute`")
     try:
-        with open(bin_path, "rb") as f:
-            data = f.read()
-    except OSError:
-        _fail(path, f"its payload {bin_path} is missing; keep NAME.json and NAME.bin together")
+        data = input_file.read(bin_path, "model payload", f"keep it beside {path} (payload.file "
+                               f"names it)", input_file.MAX_MODEL_PAYLOAD_BYTES)
+    except input_file.InputFileError as e:
+        raise ModelFileError(str(e)) from None
     if len(data) != size:
         _fail(bin_path, f"payload is {len(data)} bytes, the header {path} says {size}; the "
                         f"payload is truncated or from another run: rerun `stvkc precompute`")
