@@ -565,6 +565,25 @@ TEST_F(BadInput, ModelOfAnotherMesh) {
   expect_error("simulate grid.toml --reduced --model m.json -o t.csv", {"m.json: the model"});
 }
 
+// Precompute, then edit the mesh or the scene: the model's basis and tables are of the old ones,
+// so --model refuses it with the command to re-run (it used to run with exit 0 and a tip
+// displacement a third of the --full one).
+TEST_F(BadInput, StaleModelIsRefused) {
+  write("beam.msh", slurp(kBeam));
+  write("beam.toml", beam_scene("beam.msh"));
+  expect_ok("precompute beam.toml -o m.json --quiet");
+  expect_ok("simulate beam.toml --reduced --model m.json -o t.csv --quiet");
+  write("beam.msh", slurp(kBeam) + "\n");
+  expect_error("simulate beam.toml --reduced --model m.json -o t.csv --quiet",
+               {"m.json: precomputed from another version of the mesh", "beam.msh",
+                "re-run `stvkc precompute beam.toml -o m.json`"});
+  write("beam.msh", slurp(kBeam));
+  write("beam.toml", beam_scene("beam.msh") + "# edited\n");
+  expect_error("static beam.toml --reduced --model m.json",
+               {"m.json: precomputed from another version of the scene beam.toml",
+                "re-run `stvkc precompute beam.toml -o m.json`"});
+}
+
 // ---- the command line itself -----------------------------------------------------------------
 
 TEST_F(BadInput, UsageErrorsExitWithTwo) {

@@ -31,12 +31,20 @@ ReducedModel reduced_model_for(const SolveChoice& choice, const Problem& p) {
           "model for this scene",
           file, m.rest_positions.cols(), m.U.rows(), p.mesh().source, p.scene.file.string(),
           p.mesh().num_vertices());
-    if (!m.provenance.scene_sha256.empty() && std::filesystem::is_regular_file(p.scene.file) &&
-        m.provenance.scene_sha256 != sha256_file(p.scene.file))
-      fmt::print(stderr,
-                 "stvkc: warning: {} was precomputed from another version of {}; its loads and "
-                 "settings are the model's\n",
-                 file, p.scene.file.string());
+    // A model of an edited mesh or scene runs with exit 0 and a wrong trajectory (its basis and
+    // tables are of the old one), so the SHA-256s the precompute recorded must still match.
+    const auto refuse_stale = [&](const std::string& recorded, const std::filesystem::path& now,
+                                  const char* what) {
+      if (recorded.empty() || !std::filesystem::is_regular_file(now)) return;
+      const std::string digest = sha256_file(now);
+      if (digest != recorded)
+        fail(
+            "{}: precomputed from another version of the {} {} (SHA-256 {:.12}…, now {:.12}…); "
+            "re-run `stvkc precompute {} -o {}`",
+            file, what, now.string(), recorded, digest, p.scene.file.string(), file);
+    };
+    refuse_stale(m.provenance.scene_sha256, p.scene.file, "scene");
+    refuse_stale(m.provenance.mesh_sha256, p.scene.mesh_file, "mesh");
     return m;
   }
   PrecomputeOptions o;
