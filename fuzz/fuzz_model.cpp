@@ -1,9 +1,9 @@
 // libFuzzer target: the model file reader (header JSON + binary payload -> ReducedModel). An input
 // is one flag byte, the header text, a NUL byte and the payload bytes. With bit 0 of the flag set,
-// the header's payload.bytes and payload.sha256 are rewritten to match the payload first (as a
-// hand edit that updates the checksum would), so the fuzzer gets past the checksum to the array
-// checks. A model that reads is truncated and evaluated once, as the CLI and renderer use it.
-// stvkc::Error is the expected outcome.
+// the header's payload.bytes and payload.sha256 are rewritten to match the payload first, and
+// header_sha256 (if there is one) is re-sealed (as a hand edit that updates the checksums would),
+// so the fuzzer gets past the checksums to the array checks. A model that reads is truncated and
+// evaluated once, as the CLI and renderer use it. stvkc::Error is the expected outcome.
 #include <cstddef>
 #include <cstdint>
 #include <nlohmann/json.hpp>
@@ -28,7 +28,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (j.is_object() && j.contains("payload") && j["payload"].is_object()) {
       j["payload"]["bytes"] = payload.size();
       j["payload"]["sha256"] = stvkc::sha256_hex(payload);
-      header_text = j.dump();
+      header_text = stvkc::seal_model_header(j.dump());
     }
   }
   scratch.write("fuzz.json", header_text);

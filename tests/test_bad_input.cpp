@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "common/sha256.hpp"
+#include "model/model_file.hpp"
 
 namespace stvkc {
 namespace {
@@ -184,7 +185,9 @@ class BadInput : public ::testing::Test {
   }
 
   Json header() const { return Json::parse(slurp(dir_ / "m.json")); }
-  void write_header(const Json& j) const { write("m.json", j.dump(2)); }
+  // Re-sealed (header_sha256 updated), as a deliberate hand edit would be: the checks behind the
+  // digest are reached.
+  void write_header(const Json& j) const { write("m.json", seal_model_header(j.dump(2))); }
   // After a deliberate edit of the payload: the size and checksum the header records follow it.
   void write_payload(const std::string& bytes) const {
     write("m.bin", bytes);
@@ -463,9 +466,9 @@ TEST_F(BadInput, BadBasisFiles) {
 TEST_F(BadInput, ModelOfAnotherVersionOrTruncated) {
   write_model();
   const std::string header = slurp(dir_ / "m.json"), payload = slurp(dir_ / "m.bin");
-  write("m.json", replaced(header, "\"format_version\": 1", "\"format_version\": 2"));
-  expect_model_error({"m.json: model format version 2, but this stvkc reads version 1"});
-  expect_error("precompute m.json --size 2 -o cut.json", {"m.json: model format version 2"});
+  write("m.json", replaced(header, "\"format_version\": 2", "\"format_version\": 3"));
+  expect_model_error({"m.json: model format version 3, but this stvkc reads versions 1 and 2"});
+  expect_error("precompute m.json --size 2 -o cut.json", {"m.json: model format version 3"});
   write("m.json", header.substr(0, header.size() / 2));
   expect_model_error({"m.json: not a valid model header (JSON error at byte"});
   write("m.json", header);
@@ -528,6 +531,38 @@ TEST_F(BadInput, ModelHeaderEditedByHand) {
   // A number too large for a double is a JSON error, not a crash.
   write("m.json", replaced(good.dump(2), "\"dt\": 0.001", "\"dt\": 1e999"));
   expect_model_error({"m.json: not a valid model header"});
+}
+
+// The payload's SHA-256 does not cover the header: two loads' arrays swapped, or any value edited,
+// passed every other check and ran with exit 0. header_sha256 covers the header (version 2);
+// a version 1 file, which has none, is still read, with a warning.
+TEST_F(BadInput, ModelHeaderDigest) {
+  // Two loads of one shape: their arrays swapped is a valid header with the wrong physics.
+  write("beam.toml",
+        beam_scene(kBeam.string(), "[[loads]]\nkind = \"gravity\"\nacceleration = [1.0, 0.0]\n"));
+  expect_ok("precompute beam.toml -o m.json --quiet");
+  Json j = header();
+  ASSERT_EQ(j["loads"].size(), 2u);
+  std::swap(j["loads"][0]["array"], j["loads"][1]["array"]);
+  write("m.json", j.dump(2));
+  expect_model_error({"m.json: the header does not match its header_sha256",
+                      "edited after stvkc precompute wrote it"});
+  j = header();
+  j["integrator"]["dt"] = 2e-3;
+  write("m.json", j.dump(2));
+  expect_model_error({"m.json: the header does not match its header_sha256"});
+  j["header_sha256"] = "ABC";
+  write("m.json", j.dump(2));
+  expect_model_error({"m.json: key 'header_sha256' is 'ABC'"});
+  j = header();
+  j["format_version"] = 1;
+  j.erase("header_sha256");
+  write("m.json", j.dump(2));
+  const Outcome run = stvkc("simulate beam.toml --reduced --model m.json -o t.csv --quiet");
+  EXPECT_TRUE(run.exited && run.status == 0) << run.output;
+  EXPECT_NE(run.output.find("warning: m.json: model format version 1 has no header digest"),
+            std::string::npos)
+      << run.output;
 }
 
 // The payload edited and its checksum updated to match: the arrays are still checked.

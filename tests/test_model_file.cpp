@@ -94,17 +94,18 @@ TEST(ModelFile, RefusesTruncatedEditedAndForeignFiles) {
   expect_read_error(dir / "m.json", "does not match the SHA-256");
   spit(dir / "m.bin", payload);
 
-  std::string v2 = header;
-  v2.replace(v2.find("\"format_version\": 1"), 19, "\"format_version\": 2");
-  spit(dir / "m.json", v2);
-  expect_read_error(dir / "m.json", "model format version 2, but this stvkc reads version 1");
+  std::string v3 = header;
+  v3.replace(v3.find("\"format_version\": 2"), 19, "\"format_version\": 3");
+  spit(dir / "m.json", v3);
+  expect_read_error(dir / "m.json",
+                    "model format version 3, but this stvkc reads versions 1 and 2");
   spit(dir / "m.json", header.substr(0, header.size() / 2));
   expect_read_error(dir / "m.json", "not a valid model header");
   spit(dir / "m.json", "{\"format\": \"something-else\"}");
   expect_read_error(dir / "m.json", "not an stvkc model file");
   std::string wrong_r = header;
   wrong_r.replace(wrong_r.find("\"r\": 5"), 6, "\"r\": 6");
-  spit(dir / "m.json", wrong_r);
+  spit(dir / "m.json", seal_model_header(wrong_r));
   expect_read_error(dir / "m.json", "array 'K0' has shape [5, 5], expected [6, 6]");
   fs::remove(dir / "m.bin");
   spit(dir / "m.json", header);

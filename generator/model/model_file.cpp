@@ -12,6 +12,7 @@
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string_view>
 #include <type_traits>
@@ -34,6 +35,16 @@ using Json = nlohmann::ordered_json;
 namespace {
 
 constexpr size_t kAlign = 64;
+const std::string kUnsealed(64, '0');
+
+// Where the quoted header_sha256 value `value` is in `text`, if it is there exactly once.
+std::optional<size_t> digest_position(const std::string& text, const std::string& value) {
+  const std::string quoted = '"' + value + '"';
+  const size_t at = text.find(quoted);
+  if (at == std::string::npos || text.find(quoted, at + 1) != std::string::npos)
+    return std::nullopt;
+  return at + 1;
+}
 
 class PayloadWriter {
  public:
@@ -140,6 +151,7 @@ void write_model(const ReducedModel& m, const std::filesystem::path& header) {
                   {"bytes", w.bytes().size()},
                   {"sha256", sha256_hex(w.bytes())},
                   {"arrays", arrays}};
+  j["header_sha256"] = kUnsealed;
 
   if (header.has_parent_path()) {
     std::error_code ec;
@@ -150,7 +162,7 @@ void write_model(const ReducedModel& m, const std::filesystem::path& header) {
   bin.write(w.bytes().data(), static_cast<std::streamsize>(w.bytes().size()));
   if (!bin) fail("{}: cannot write the model payload", payload.string());
   std::ofstream out(header, std::ios::trunc);
-  out << j.dump(2) << '\n';
+  out << seal_model_header(j.dump(2) + '\n');
   if (!out) fail("{}: cannot write the model header", header.string());
 }
 
@@ -190,11 +202,39 @@ class ModelReader {
     if (!j_.is_object() || !j_.contains("format") || j_["format"] != "stvkc-model")
       fail("{}: not an stvkc model file (no \"format\": \"stvkc-model\")", file_);
     const int version = get<int>(j_, "format_version");
-    if (version != kModelFormatVersion)
+    if (version != kModelFormatVersion && version != 1)
       fail(
-          "{}: model format version {}, but this stvkc reads version {}; re-run stvkc precompute "
-          "with this version",
+          "{}: model format version {}, but this stvkc reads versions 1 and {}; re-run stvkc "
+          "precompute with this version",
           file_, version, kModelFormatVersion);
+    if (version == 1)
+      fmt::print(stderr,
+                 "stvkc: warning: {}: model format version 1 has no header digest, so edits to "
+                 "its header go unnoticed; re-run stvkc precompute to write version {}\n",
+                 file_, kModelFormatVersion);
+    else
+      check_header_digest(text);
+  }
+
+  // The payload's SHA-256 does not cover the header: swapping two arrays' offsets, or a load's
+  // array, passed every check and ran with a wrong answer. header_sha256 covers the header text.
+  void check_header_digest(const std::string& text) const {
+    const auto value = get<std::string>(j_, "header_sha256");
+    const bool hex =
+        value.size() == 64 && value.find_first_not_of("0123456789abcdef") == std::string::npos;
+    const auto at = hex ? digest_position(text, value) : std::nullopt;
+    if (!at)
+      fail(
+          "{}: key 'header_sha256' is '{}', expected the 64 lowercase hex digits written by "
+          "stvkc precompute; re-run it",
+          file_, value);
+    std::string unsealed = text;
+    unsealed.replace(*at, 64, kUnsealed);
+    if (sha256_hex(unsealed) != value)
+      fail(
+          "{}: the header does not match its header_sha256; it was edited after stvkc "
+          "precompute wrote it: re-run stvkc precompute",
+          file_);
   }
 
   const Json& root() const { return j_; }
@@ -436,6 +476,21 @@ class ModelReader {
   const Json* arrays_ = nullptr;
   std::map<std::string, Layout> layout_;
 };
+
+}  // namespace
+
+std::string seal_model_header(std::string text) {
+  Json j = Json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object() || !j.contains("header_sha256") || !j["header_sha256"].is_string())
+    return text;
+  const auto at = digest_position(text, j["header_sha256"].get<std::string>());
+  if (!at || j["header_sha256"].get<std::string>().size() != 64) return text;
+  text.replace(*at, 64, kUnsealed);
+  text.replace(*at, 64, sha256_hex(text));
+  return text;
+}
+
+namespace {
 
 // choice() admitted only the names of the one load-kind table (scene/scene.hpp).
 Load::Kind parse_kind(const std::string& kind) { return *load_kind_from_name(kind); }

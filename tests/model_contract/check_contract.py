@@ -277,6 +277,36 @@ def payload_file(value, make=None):
     return edit
 
 
+def unsealed(edit):
+    """An edit whose header is written without re-sealing header_sha256 (version 2 only)."""
+    def edited(h, p):
+        if h.get("format_version") != 2:
+            return None
+        out = edit(h, p)
+        if out is not None and isinstance(out[0], dict):
+            out[0]["_unsealed"] = True
+        return out
+    return edited
+
+
+def swap_loads(h, p):
+    loads = h.get("loads", [])
+    if len(loads) < 2:
+        return None
+    loads[0]["array"], loads[1]["array"] = loads[1]["array"], loads[0]["array"]
+    return h, p
+
+
+def swap_offsets(a, b):
+    def edit(h, p):
+        arrays = h["payload"]["arrays"]
+        if a not in arrays or b not in arrays:
+            return None
+        arrays[a]["offset"], arrays[b]["offset"] = arrays[b]["offset"], arrays[a]["offset"]
+        return h, p
+    return edit
+
+
 def bom(text):
     return b"\xef\xbb\xbf" + text.encode()
 
@@ -320,11 +350,27 @@ def cases():
     refuse("format", "format missing", del_key("format"))
     refuse("format", "another format", set_key("format", "something-else"))
     refuse("format", "format a number", set_key("format", 1))
-    refuse("version", "format_version 2", set_key("format_version", 2))
+    refuse("version", "format_version 3", set_key("format_version", 3))
     refuse("version", "format_version 1.0", set_key("format_version", 1.0))
     refuse("version", "format_version true", set_key("format_version", True))
     refuse("version", "format_version \"1\"", set_key("format_version", "1"))
     refuse("version", "format_version missing", del_key("format_version"))
+    # The header digest (format_version 2): every case above and below is re-sealed when it is
+    # written (write_case), as a hand edit that updates the digest would; these are not.
+    refuse("digest", "dt edited, digest kept", unsealed(set_key("integrator.dt", 1e-4)))
+    refuse("digest", "two load arrays swapped, digest kept", unsealed(swap_loads))
+    refuse("digest", "load_0 and load_1 offsets swapped, digest kept", unsealed(swap_offsets("load_0", "load_1")))
+    accept("digest", "load arrays swapped and re-sealed (a deliberate edit)", swap_loads)
+    refuse("digest", "digest in capitals", unsealed(header_fn(
+        lambda h: h.update(header_sha256=h["header_sha256"].upper()))))
+    refuse("digest", "digest one digit short", set_key("header_sha256", "0" * 63))
+    refuse("digest", "digest a number", set_key("header_sha256", 7))
+    refuse("digest", "digest missing", del_key("header_sha256"))
+    # The digest is found by its value in the text, so that value must be there only once.
+    refuse("digest", "the digest's value in a second string", lambda h, p: header_fn(
+        lambda h: h.update(comment=h["header_sha256"]))(h, p) if "header_sha256" in h else None)
+    accept("version", "format_version 1 without a digest (read with a warning)", header_fn(
+        lambda h: h.update(format_version=1) or h.pop("header_sha256", None)))
     # 2. every header key, missing and of the wrong type
     keys = {"name": "s", "dim": "i", "r": "i", "scene": "s", "mass_identity": "b",
             "damping": "o", "damping.mass": "n", "damping.stiffness": "n", "integrator": "o",
@@ -474,9 +520,11 @@ def write_case(folder, header, payload):
     os.makedirs(folder, exist_ok=True)
     path = os.path.join(folder, "m.json")
     bin_name = "m.bin"
+    seal = True
     if isinstance(header, dict):
         make = header.pop("_make", None)
         header.pop("_dir", None)
+        seal = not header.pop("_unsealed", False)
         name = header.get("payload", {}).get("file") if isinstance(header.get("payload"),
                                                                     dict) else None
         if make:
@@ -489,6 +537,8 @@ def write_case(folder, header, payload):
         text = json.dumps(header, indent=2).encode()
     else:
         text = header
+    if seal:
+        text = model_file.seal_header(text)
     with open(path, "wb") as f:
         f.write(text)
     if bin_name != "none.bin":

@@ -115,8 +115,8 @@ class ModelFileChecks(Fixture):
 
     def test_other_format_version(self):
         p = self.make()
-        self.edit_header(p, lambda h: h.update(format_version=2))
-        self.assertRefused(p, "format_version 2", "reads format_version 1")
+        self.edit_header(p, lambda h: h.update(format_version=3))
+        self.assertRefused(p, "format_version 3", "reads format_version 1 and 2")
 
     def test_edited_payload(self):
         p = self.make()

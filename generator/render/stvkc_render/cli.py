@@ -180,6 +180,8 @@ def main(argv=None):
         if args.name is not None and not model_file.is_identifier(args.name):
             ap.error(f"--name '{args.name}' is not a usable C++ identifier")
         model = model_file.load(args.model)
+        for warning in model.warnings:
+            print(f"stvkc_render: warning: {warning}", file=sys.stderr)
         files, ctx = render(model, args.form or model.form, args.scalar or model.scalar,
                             args.name, args.templates)
     except (model_file.ModelFileError, input_file.InputFileError) as e:

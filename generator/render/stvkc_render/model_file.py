@@ -14,7 +14,9 @@ from dataclasses import dataclass, field
 from . import data_files, input_file
 
 FORMAT = "stvkc-model"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2  # 2 added header_sha256; version 1 is still read, with a warning
+UNSEALED = "0" * 64
+_HEX64 = re.compile(r"[0-9a-f]{64}\Z")
 ALIGN = 64
 MAX_R = 1000  # as the C++ reader: C4 alone holds ~1.3e11 numbers at r = 1000
 MAX_DEPTH = 64  # as the C++ reader (kMaxHeaderDepth): a model header nests four levels deep
@@ -78,6 +80,7 @@ class Model:
     elements: list[int] | None = None  # num_elements x (dim + 1)
     num_vertices: int = 0
     num_elements: int = 0
+    warnings: list[str] = field(default_factory=list)  # for the CLI to print
 
     @property
     def num_pairs(self):
@@ -205,7 +208,44 @@ def _parse_header(path):
     if _depth(h) > MAX_DEPTH:
         _fail(path, f"the header nests deeper than {MAX_DEPTH} levels; it is not a model header")
     _check_strings(path, h)
-    return h
+    return h, raw
+
+
+def _digest_position(raw, value):
+    """Where the quoted header_sha256 `value` is in the header bytes, if it is there once."""
+    quoted = b'"' + value.encode() + b'"'
+    at = raw.find(quoted)
+    if at < 0 or raw.find(quoted, at + 1) >= 0:
+        return None
+    return at + 1
+
+
+def seal_header(raw):
+    """The header bytes with header_sha256 set to the SHA-256 of the bytes in which that value is
+    64 zeros (as generator/model/model_file.cpp's seal_model_header); other input unchanged."""
+    try:
+        value = json.loads(raw.decode("utf-8-sig")).get("header_sha256")
+    except (ValueError, AttributeError, RecursionError):
+        return raw
+    at = _digest_position(raw, value) if isinstance(value, str) and len(value) == 64 else None
+    if at is None:
+        return raw
+    unsealed = raw[:at] + UNSEALED.encode() + raw[at + 64:]
+    return unsealed[:at] + hashlib.sha256(unsealed).hexdigest().encode() + unsealed[at + 64:]
+
+
+def _check_header_digest(path, h, raw):
+    """The payload's SHA-256 does not cover the header: swapped array offsets or load arrays
+    passed every other check. header_sha256 covers the header bytes."""
+    value = h.get("header_sha256")
+    at = _digest_position(raw, value) if isinstance(value, str) and _HEX64.match(value) else None
+    if at is None:
+        _fail(path, f"key 'header_sha256' is {json.dumps(value)}, expected the 64 lowercase hex "
+                    f"digits written by `stvkc precompute`; rerun it")
+    unsealed = raw[:at] + UNSEALED.encode() + raw[at + 64:]
+    if hashlib.sha256(unsealed).hexdigest() != value:
+        _fail(path, "the header does not match its header_sha256; it was edited after `stvkc "
+                    "precompute` wrote it: rerun `stvkc precompute`")
 
 
 def _depth(value):
@@ -226,14 +266,21 @@ def load(path):
     The checks, in order, are those of docs/model_format.md ("What both readers check"); the C++
     reader (generator/model/model_file.cpp) applies the same ones, and tests/model_contract feeds
     both the same corrupted files."""
-    h = _parse_header(path)
+    h, raw = _parse_header(path)
     if not isinstance(h, dict) or h.get("format") != FORMAT:
         _fail(path, f"not an stvkc model file (expected \"format\": \"{FORMAT}\")")
     version = h.get("format_version")
-    if type(version) is not int or version != FORMAT_VERSION:
+    if type(version) is not int or version not in (1, FORMAT_VERSION):
         _fail(path, f"format_version {json.dumps(version)} is not supported: this renderer reads "
-                    f"format_version {FORMAT_VERSION}; regenerate the model with the matching "
-                    f"`stvkc precompute` or use the matching renderer")
+                    f"format_version 1 and {FORMAT_VERSION}; regenerate the model with the "
+                    f"matching `stvkc precompute` or use the matching renderer")
+    warnings = []
+    if version == 1:
+        warnings.append(f"{path}: model format version 1 has no header digest, so edits to its "
+                        f"header go unnoticed; rerun `stvkc precompute` to write version "
+                        f"{FORMAT_VERSION}")
+    else:
+        _check_header_digest(path, h, raw)
 
     name = _get(path, h, "name", (str,))
     problem = name_problem(name)
@@ -341,7 +388,7 @@ def load(path):
                   steps=steps, beta=beta, gamma=gamma, newton_iterations=newton, scalar=scalar,
                   form=form, embed_mesh=embed_mesh, basis=basis, provenance=provenance, K0=K0,
                   C3=C3, C4=C4, M=M, loads=loads, num_vertices=num_vertices,
-                  num_elements=num_elements)
+                  num_elements=num_elements, warnings=warnings)
     if embed_mesh:
         model.U, model.rest_positions, model.elements = U, rest_positions, elements
     return model
