@@ -1,8 +1,12 @@
 // stvkc report SCENE [--sizes 5,10,20,30] [--bases lma,md] [-o DIR]: error against run time.
 #include <fmt/format.h>
-#include <fmt/os.h>
+
+#include <iterator>
+#include <string_view>
 
 #include "cli/commands.hpp"
+#include "common/atomic_file.hpp"
+#include "common/error.hpp"
 #include "report/report.hpp"
 #include "report/report_plots.hpp"
 #include "report/report_table.hpp"
@@ -28,30 +32,38 @@ int cmd_report(const ReportArgs& a) {
   const std::string stem = o.scene.parent_path().filename().string();
   o.out_dir =
       a.out_dir.empty() ? fmt::format("out/report/{}", stem.empty() ? "scene" : stem) : a.out_dir;
-  std::filesystem::create_directories(o.out_dir);
+  std::error_code ec;
+  std::filesystem::create_directories(o.out_dir, ec);
+  if (ec || !std::filesystem::is_directory(o.out_dir))
+    fail("{}: cannot create the report folder ({}); pass -o a folder you can write",
+         o.out_dir.string(), ec ? ec.message() : "a file of that name is in the way");
+  // Opened before the minutes of work, so an unwritable -o fails at once; put in place only at
+  // the end, so a failed report leaves an earlier one untouched.
+  AtomicFile csv(o.out_dir / "report.csv", "report table"), md(o.out_dir / "report.md", "report");
 
   const ReportResult res = run_report(o);
   const std::string table = report_markdown(res), thresholds = report_thresholds(res);
   fmt::print("{}\n{}", table, thresholds);
   std::vector<std::filesystem::path> written;
-  {
-    auto csv = fmt::output_file((o.out_dir / "report.csv").string());
-    csv.print("{}", report_csv(res));
-  }
+  csv.write(report_csv(res));
   written.push_back(o.out_dir / "report.csv");
   std::vector<std::filesystem::path> plots;
   if (!a.no_plots) plots = write_plots(res, o.out_dir);
   {
-    auto md = fmt::output_file((o.out_dir / "report.md").string());
-    md.print(
-        "# stvkc report: {}\n\n{} steps of {} s. Trajectory error: max over time of "
-        "‖u_red − u_full‖ / max over time ‖u_full‖; per-step times are medians measured "
-        "on this machine in one run.\n\n{}\n{}\n",
-        res.scene_name, res.steps, res.dt, table, thresholds);
+    fmt::memory_buffer text;
+    fmt::format_to(std::back_inserter(text),
+                   "# stvkc report: {}\n\n{} steps of {} s. Trajectory error: max over time of "
+                   "‖u_red − u_full‖ / max over time ‖u_full‖; per-step times are medians measured "
+                   "on this machine in one run.\n\n{}\n{}\n",
+                   res.scene_name, res.steps, res.dt, table, thresholds);
     for (const auto& p : plots)
       if (p.extension() == ".png" || p.extension() == ".gif")
-        md.print("![{}]({})\n\n", p.stem().string(), p.filename().string());
+        fmt::format_to(std::back_inserter(text), "![{}]({})\n\n", p.stem().string(),
+                       p.filename().string());
+    md.write(std::string_view(text.data(), text.size()));
   }
+  csv.commit();
+  md.commit();
   written.push_back(o.out_dir / "report.md");
   written.insert(written.end(), plots.begin(), plots.end());
   fmt::print("\nwrote:\n");

@@ -44,6 +44,8 @@ int cmd_simulate(const SimulateArgs& a) {
                m.r, s.steps, s.fallbacks, s.seconds, s.steps ? 1e6 * s.seconds / s.steps : 0.0,
                a.out);
     if (s.diverged) {
+      // Kept on purpose: the trajectory up to the divergence is what shows where it went wrong.
+      csv.commit();
       if (vtk) vtk->finish();
       fmt::print(stderr,
                  "stvkc simulate: error: the reduced model diverged at step {} (t = {} "
@@ -53,6 +55,7 @@ int cmd_simulate(const SimulateArgs& a) {
       return 1;
     }
   }
+  csv.commit();
   if (vtk) vtk->finish();
   return 0;
 }

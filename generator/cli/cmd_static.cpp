@@ -33,6 +33,7 @@ int cmd_static(const StaticArgs& a) {
   }
   TrajectoryCsv csv(a.out, p.mesh().num_vertices(), p.mesh().dim);
   csv.write(0.0, u);
+  csv.commit();
   fmt::print(stderr, "max |u| = {:.6g} m; wrote {}\n",
              u.reshaped(p.mesh().dim, p.mesh().num_vertices()).colwise().norm().maxCoeff(), a.out);
   return 0;

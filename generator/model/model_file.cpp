@@ -18,6 +18,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "common/atomic_file.hpp"
 #include "common/cxx_name.hpp"
 #include "common/error.hpp"
 #include "common/input_file.hpp"
@@ -158,12 +159,15 @@ void write_model(const ReducedModel& m, const std::filesystem::path& header) {
     std::filesystem::create_directories(header.parent_path(), ec);
     if (ec) fail("{}: cannot create the folder: {}", header.parent_path().string(), ec.message());
   }
-  std::ofstream bin(payload, std::ios::binary | std::ios::trunc);
-  bin.write(w.bytes().data(), static_cast<std::streamsize>(w.bytes().size()));
-  if (!bin) fail("{}: cannot write the model payload", payload.string());
-  std::ofstream out(header, std::ios::trunc);
-  out << seal_model_header(j.dump(2) + '\n');
-  if (!out) fail("{}: cannot write the model header", header.string());
+  // Both written in full before either is renamed into place, the payload first: a failure
+  // leaves the earlier model whole, and a reader never meets a new header with an old payload.
+  AtomicFile bin(payload, "model payload"), out(header, "model header");
+  bin.write(w.bytes());
+  out.write(seal_model_header(j.dump(2) + '\n'));
+  bin.close();
+  out.close();
+  bin.commit();
+  out.commit();
 }
 
 namespace {

@@ -1,11 +1,13 @@
 #pragma once
 // Displacement trajectories as CSV: a header row, then one row per step: time, then every DOF's
 // displacement (constrained ones included, vertex-major: u0x, u0y, u1x, ...). Numbers round-trip.
+// The rows go to a temporary beside the file; commit() puts it in place, so a command that fails
+// leaves an earlier CSV of the same name untouched.
 #include <Eigen/Core>
-#include <cstdio>
 #include <filesystem>
-#include <memory>
 #include <string>
+
+#include "common/atomic_file.hpp"
 
 namespace stvkc {
 
@@ -13,13 +15,10 @@ class TrajectoryCsv {
  public:
   TrajectoryCsv(const std::filesystem::path& file, int num_vertices, int dim);
   void write(double time, const Eigen::VectorXd& u);
+  void commit() { out_.commit(); }
 
  private:
-  struct Closer {
-    void operator()(std::FILE* f) const { std::fclose(f); }
-  };
-  std::unique_ptr<std::FILE, Closer> out_;
-  std::filesystem::path file_;
+  AtomicFile out_;
   std::string buffer_;
 };
 

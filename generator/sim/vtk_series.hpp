@@ -1,11 +1,13 @@
 #pragma once
 // A ParaView time series: one ASCII .vtu per frame (rest positions, triangles, displacement as a
-// point field) and a .pvd index that lists them with their times.
+// point field) and a .pvd index that lists them with their times. Frames wait as temporaries
+// beside their names until finish(): a failing run leaves an earlier series untouched.
 #include <Eigen/Core>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "common/atomic_file.hpp"
 #include "mesh/mesh.hpp"
 
 namespace stvkc {
@@ -14,14 +16,14 @@ class VtkSeries {
  public:
   VtkSeries(std::filesystem::path dir, std::string stem, const Mesh& mesh);
   void write(double time, const Eigen::VectorXd& u);
-  void finish();  // writes the .pvd; also called by the destructor
-  ~VtkSeries();
+  void finish();  // puts the frames and the .pvd in place; without it nothing is written
 
  private:
   std::filesystem::path dir_;
   std::string stem_;
   const Mesh& mesh_;
   std::vector<std::pair<double, std::string>> frames_;
+  std::vector<AtomicFile> pending_;
   bool finished_ = false;
 };
 

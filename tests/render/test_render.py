@@ -186,6 +186,31 @@ class Rendering(Fixture):
         self.assertEqual(outs[0], outs[1])
         self.assertEqual(sorted(outs[0]), ["synthetic.cpp", "synthetic.hpp", "synthetic_model.hpp"])
 
+    def test_failed_write_leaves_earlier_outputs_and_no_temporaries(self):
+        """A render that cannot write one of its files (here a folder is where synthetic.hpp
+        goes) writes none of them: the earlier outputs stay byte for byte, no temporary is left,
+        and the message names the file instead of a traceback."""
+        p = self.make("--loads", "2")
+        out = os.path.join(self.tmp, "out")
+        with redirect_stderr(io.StringIO()):
+            self.assertEqual(cli.main([p, "-o", out, "--form", "table"]), 0)
+        before = {f: open(os.path.join(out, f), "rb").read() for f in os.listdir(out)}
+        os.remove(os.path.join(out, "synthetic.hpp"))
+        os.mkdir(os.path.join(out, "synthetic.hpp"))
+        err = io.StringIO()
+        with redirect_stderr(err):
+            self.assertEqual(cli.main([p, "-o", out, "--form", "unrolled"]), 1)
+        self.assertIn("synthetic.hpp: is a directory where the output file goes", err.getvalue())
+        self.assertNotIn("Traceback", err.getvalue())
+        self.assertEqual(sorted(os.listdir(out)), sorted(before))
+        for f in ("synthetic.cpp", "synthetic_model.hpp"):
+            self.assertEqual(open(os.path.join(out, f), "rb").read(), before[f])
+        # -o naming an existing file: a message, not a traceback.
+        err = io.StringIO()
+        with redirect_stderr(err):
+            self.assertEqual(cli.main([p, "-o", p, "--form", "table"]), 1)
+        self.assertIn("cannot create the output folder", err.getvalue())
+
     def test_auto_form_threshold(self):
         small = model_file.load(self.make("--r", str(forms.AUTO_UNROLLED_MAX_R), name="small"))
         big = model_file.load(self.make("--r", str(forms.AUTO_UNROLLED_MAX_R + 1), name="big"))

@@ -10,10 +10,12 @@ Form and scalar default to the model's codegen settings. The output depends only
 file, the options and the templates: same input, same bytes.
 """
 import argparse
+import fcntl
 import json
 import os
 import re
 import sys
+import tempfile
 import tomllib
 
 from . import context, data_files, emit, forms, input_file, literals, model_file
@@ -62,18 +64,55 @@ def render(model, form="auto", scalar="double", name=None, templates_dir=None):
     return files, ctx
 
 
+class OutputError(Exception):
+    """An output folder or file that cannot be written; the message names it."""
+
+
 def write_outputs(files, out_dir, name):
-    os.makedirs(out_dir, exist_ok=True)
-    for fname in sorted(files):
-        path = os.path.join(out_dir, fname)
-        tmp = path + ".tmp"
-        with open(tmp, "w", encoding="utf-8", newline="\n") as f:
-            f.write(files[fname])
-        os.replace(tmp, path)
-    # A .cpp left from an earlier render in another form would be compiled stale: remove it.
-    for stale in (name + ".cpp", name + ".hpp", name + "_model.hpp"):
-        if stale not in files and os.path.exists(os.path.join(out_dir, stale)):
-            os.remove(os.path.join(out_dir, stale))
+    """Every file to a uniquely named temporary in out_dir first, then all renamed into place
+    under a lock on the folder: a failure leaves the earlier files untouched, and two renders
+    into one folder never leave a mix of both (the second one's files win, all of them)."""
+    try:
+        os.makedirs(out_dir, exist_ok=True)
+    except OSError as e:
+        raise OutputError(f"{out_dir}: cannot create the output folder ({e.strerror}); pass -o "
+                          f"a folder you can write") from None
+    if not os.path.isdir(out_dir):
+        raise OutputError(f"{out_dir}: is a file, not a folder; pass -o a folder")
+    mask = os.umask(0)
+    os.umask(mask)
+    temps = {}
+    try:
+        for fname in sorted(files):
+            path = os.path.join(out_dir, fname)
+            if os.path.isdir(path):
+                raise OutputError(f"{path}: is a directory where the output file goes; remove "
+                                  f"it or pass another -o")
+            fd, tmp = tempfile.mkstemp(prefix=f".{fname}.", suffix=".tmp", dir=out_dir)
+            temps[fname] = tmp
+            with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
+                f.write(files[fname])
+            os.chmod(tmp, 0o666 & ~mask)
+        lock = os.open(out_dir, os.O_RDONLY)
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX)
+            for fname in sorted(files):
+                os.replace(temps.pop(fname), os.path.join(out_dir, fname))
+            # A .cpp left from an earlier render in another form would be compiled stale.
+            for stale in (name + ".cpp", name + ".hpp", name + "_model.hpp"):
+                if stale not in files and os.path.exists(os.path.join(out_dir, stale)):
+                    os.remove(os.path.join(out_dir, stale))
+        finally:
+            os.close(lock)
+    except OSError as e:
+        raise OutputError(f"{e.filename or out_dir}: cannot write the generated source "
+                          f"({e.strerror}); pass -o a folder you can write") from None
+    finally:
+        for tmp in temps.values():
+            try:
+                os.remove(tmp)
+            except OSError:
+                pass
 
 
 def plan(path, form_requested, size=None):
@@ -200,7 +239,11 @@ def main(argv=None):
         print(f"stvkc_render: warning: the unrolled kernel has {kernel['terms']} terms (r = "
               f"{model.r}); compilers slow down sharply past about "
               f"{forms.UNROLLED_TERM_WARNING}: use --form table", file=sys.stderr)
-    write_outputs(files, args.output, ctx["name"])
+    try:
+        write_outputs(files, args.output, ctx["name"])
+    except OutputError as e:
+        print(f"stvkc_render: error: {e}", file=sys.stderr)
+        return 1
     if not args.quiet:
         print(f"stvkc_render: {ctx['name']}: r = {model.r}, {ctx['form']}, {ctx['scalar']} -> "
               f"{', '.join(sorted(files))}", file=sys.stderr)
