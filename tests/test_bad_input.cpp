@@ -619,6 +619,31 @@ TEST_F(BadInput, StaleModelIsRefused) {
                 "re-run `stvkc precompute beam.toml -o m.json`"});
 }
 
+// Work that cannot finish or cannot fit is refused before it starts, naming the limit and the
+// setting that raises it (steps = 1e9 used to start a 4-hour, 2.5 TB run; newton_iterations =
+// 1000000000 was accepted; precompute --size 300 allocated until it failed).
+TEST_F(BadInput, WorkBeyondTheLimits) {
+  write("s.toml", replaced(beam_scene(), "steps = 5", "steps = 1000000000"));
+  expect_error("simulate s.toml --full -o t.csv",
+               {"s.toml:14: integrator.steps = 1000000000: must be from 0 to 10000000"});
+  write("s.toml", replaced(beam_scene(), "steps = 5", "steps = 5\nnewton_iterations = 1000000000"));
+  expect_error("simulate s.toml --reduced -o t.csv",
+               {"integrator.newton_iterations = 1000000000: must be from 1 to 100"});
+  write("s.toml", replaced(beam_scene(), "steps = 5", "steps = 5\nmax_newton_iterations = 5000"));
+  expect_error("static s.toml --full", {"integrator.max_newton_iterations = 5000"});
+  write("s.toml", beam_scene());
+  expect_error("precompute s.toml -o m.json --size 300",
+               {"s.toml: basis.size = 300: r = 300 needs about 75.0 GB", "STVKC_MAX_MEMORY_BYTES"});
+  // The trajectory of the coarse beam is 6 rows × 127 columns: about 18 kB by the estimate.
+  ::setenv("STVKC_MAX_OUTPUT_BYTES", "10000", 1);
+  expect_error("simulate s.toml --full -o t.csv",
+               {"s.toml: the outputs would be about", "STVKC_MAX_OUTPUT_BYTES"});
+  ::setenv("STVKC_MAX_OUTPUT_BYTES", "100000", 1);
+  expect_ok("simulate s.toml --full -o t.csv --quiet");
+  ::unsetenv("STVKC_MAX_OUTPUT_BYTES");
+  EXPECT_FALSE(fs::exists(dir_ / "m.json"));
+}
+
 // ---- the command line itself -----------------------------------------------------------------
 
 TEST_F(BadInput, UsageErrorsExitWithTwo) {

@@ -5,6 +5,8 @@
 #include <optional>
 
 #include "cli/commands.hpp"
+#include "common/error.hpp"
+#include "common/work_limits.hpp"
 #include "fem/problem.hpp"
 #include "reduced/reduced_model.hpp"
 #include "sim/full_newmark.hpp"
@@ -15,9 +17,34 @@
 
 namespace stvkc {
 
+namespace {
+
+// A round-tripping double in the CSV takes up to 24 characters with its comma; a VTK frame holds
+// the rest positions, the displacements and the elements as text.
+void check_output_size(const SimulateArgs& a, const Problem& p) {
+  const double rows = static_cast<double>(p.scene.integrator.steps) + 1;
+  const double columns = p.mesh().num_dofs() + 1.0;
+  double bytes = rows * columns * 24;
+  if (!a.vtk_dir.empty())
+    bytes += (rows / a.vtk_every + 1) *
+             (p.mesh().num_vertices() * 6.0 * 24 + p.mesh().num_elements() * 40.0);
+  const auto limit = limit_from_environment(kMaxOutputSetting, kMaxOutputBytes);
+  if (bytes > static_cast<double>(limit))
+    fail(
+        "{}: the outputs would be about {} ({} steps × {} columns in {}{}), more than the "
+        "limit of {}; lower integrator.steps{}, or set {} to a number of bytes to write them "
+        "anyway",
+        p.scene.file.string(), human_bytes(bytes), p.scene.integrator.steps, columns - 1, a.out,
+        a.vtk_dir.empty() ? "" : " and the VTK frames", human_bytes(static_cast<double>(limit)),
+        a.vtk_dir.empty() ? "" : " or raise --vtk-every", kMaxOutputSetting);
+}
+
+}  // namespace
+
 int cmd_simulate(const SimulateArgs& a) {
   const bool full = full_or_reduced(a.choice, "simulate");
   const Problem p = load_problem(a.scene);
+  check_output_size(a, p);
   TrajectoryCsv csv(a.out, p.mesh().num_vertices(), p.mesh().dim);
   std::optional<VtkSeries> vtk;
   if (!a.vtk_dir.empty()) vtk.emplace(a.vtk_dir, p.scene.name, p.mesh());

@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "common/error.hpp"
+#include "common/work_limits.hpp"
 
 namespace stvkc {
 
@@ -45,14 +46,7 @@ std::string described(const std::filesystem::path& path, const std::string& kind
 }  // namespace
 
 std::uintmax_t input_limit(std::uintmax_t default_limit) {
-  const char* env = std::getenv(kMaxInputSetting);
-  if (!env || !*env) return default_limit;
-  char* end = nullptr;
-  errno = 0;
-  const unsigned long long v = std::strtoull(env, &end, 10);
-  if (*end || errno || v == 0 || env[0] == '-')
-    fail("{}={}: expected a positive number of bytes", kMaxInputSetting, env);
-  return v;
+  return limit_from_environment(kMaxInputSetting, default_limit);
 }
 
 std::string non_regular_kind(const std::filesystem::path& path) {

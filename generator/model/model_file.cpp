@@ -24,6 +24,7 @@
 #include "common/input_file.hpp"
 #include "common/pairs.hpp"
 #include "common/sha256.hpp"
+#include "common/work_limits.hpp"
 #include "scene/scene.hpp"
 
 namespace stvkc {
@@ -534,12 +535,12 @@ ReducedModel read_model(const std::filesystem::path& header) {
   const Json& in = rd.object(j, "integrator");
   m.integrator.dt = rd.number(
       in, "dt", [](double v) { return v > 0; }, " > 0");
-  m.integrator.steps = rd.get_in<int>(in, "steps", 0, kMaxInt);
+  m.integrator.steps = rd.get_in<int>(in, "steps", 0, kMaxSteps);
   m.integrator.beta = rd.number(
       in, "beta", [](double v) { return v >= 0 && v <= 0.5; }, " in [0, 0.5]");
   m.integrator.gamma = rd.number(
       in, "gamma", [](double v) { return v > 0; }, " > 0");
-  m.integrator.newton_iterations = rd.get_in<int>(in, "newton_iterations", 1, kMaxInt);
+  m.integrator.newton_iterations = rd.get_in<int>(in, "newton_iterations", 1, kMaxNewtonIterations);
   const Json& cg = rd.object(j, "codegen");
   m.codegen.scalar = rd.choice(cg, "scalar", {"double", "float"});
   m.codegen.form = rd.choice(cg, "form", {"auto", "unrolled", "table"});

@@ -13,6 +13,7 @@
 #include "common/error.hpp"
 #include "common/pairs.hpp"
 #include "common/progress.hpp"
+#include "common/work_limits.hpp"
 #include "fem/mode_gradients.hpp"
 
 namespace stvkc {
@@ -88,6 +89,28 @@ double mean_of_three(double a, double b, double c) {
 }
 
 }  // namespace
+
+double coefficient_bytes(long r, long num_dofs, long block_elements) {
+  const double P = static_cast<double>(r) * (static_cast<double>(r) + 1) / 2, R = r;
+  const double partial = P * P + R * P + R * R;
+  const double features = 3.0 * static_cast<double>(block_elements) * (R + P);
+  return 8.0 * (kChunks * (partial + features) + P * (P + 1) / 2 + P * R +
+                static_cast<double>(num_dofs) * R);
+}
+
+void check_coefficient_memory(long r, long num_dofs, const std::string& where) {
+  const double need = coefficient_bytes(r, num_dofs);
+  const auto limit = limit_from_environment(kMaxMemorySetting, kMaxPrecomputeBytes);
+  if (need > static_cast<double>(limit)) {
+    const double P = static_cast<double>(r) * (r + 1) / 2;
+    fail(
+        "{}: r = {} needs about {} for the coefficient tables (C4 alone holds {:.1e} numbers), "
+        "more than the limit of {}; lower the basis size, or set {} to a number of bytes if "
+        "this machine has the memory",
+        where, r, human_bytes(need), P * (P + 1) / 2, human_bytes(static_cast<double>(limit)),
+        kMaxMemorySetting);
+  }
+}
 
 Coefficients compute_coefficients(const StvkFem<2>& fem, const Eigen::MatrixXd& U,
                                   const CoefficientOptions& options) {

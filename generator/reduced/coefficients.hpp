@@ -4,6 +4,7 @@
 // V ⟨A, B⟩ = φ(A)·φ(B), K0 = 2 ΦLᵀΦL, T3 = 2 ΦLᵀΦH, T4 = ΦHᵀΦH, then C3 and C4 are the full
 // symmetrizations of T3 and T4.
 #include <Eigen/Core>
+#include <string>
 
 #include "fem/stvk_fem.hpp"
 
@@ -24,6 +25,16 @@ struct CoefficientOptions {
 // Elements are split into this many fixed chunks whose partial sums are added in chunk order, so
 // the result does not depend on the number of threads.
 inline constexpr int kChunks = 4;
+
+// The bytes compute_coefficients allocates at once for r and num_dofs: kChunks partial
+// (pairs × pairs) Gram tables dominate (P = r(r+1)/2, so r⁴/4 numbers each), then C4's packed
+// triangle, C3, the feature blocks and U. An upper bound: the measured peak of a whole
+// precompute (coarse beam, one thread) was 0.73, 0.76 and 0.79 of it at r = 40, 60 and 78.
+double coefficient_bytes(long r, long num_dofs, long block_elements = 256);
+
+// Refuses (Error) an r whose coefficient_bytes exceed the memory limit (kMaxPrecomputeBytes or
+// STVKC_MAX_MEMORY_BYTES); `where` starts the message ("beam.toml: basis.size = 300").
+void check_coefficient_memory(long r, long num_dofs, const std::string& where);
 
 // U: all DOFs × r (constrained rows zero).
 Coefficients compute_coefficients(const StvkFem<2>& fem, const Eigen::MatrixXd& U,

@@ -1,9 +1,12 @@
 #include "reduced/precompute.hpp"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <filesystem>
 
 #include "common/sha256.hpp"
+#include "reduced/coefficients.hpp"
 
 namespace stvkc {
 
@@ -37,6 +40,8 @@ ReducedModel reduce(const Problem& p, const Basis& basis, const PrecomputeOption
   m.U = fem.dofs().expand_rows(basis.U);
   m.r = static_cast<int>(m.U.cols());
   const auto t0 = std::chrono::steady_clock::now();
+  check_coefficient_memory(m.r, fem.dofs().num_dofs(),
+                           fmt::format("{}: a basis of {} vectors", p.scene.file.string(), m.r));
   CoefficientOptions co;
   co.progress = options.progress;
   co.threads = options.threads;
@@ -79,6 +84,11 @@ ReducedModel reduce(const Problem& p, const Basis& basis, const PrecomputeOption
 ReducedModel precompute(const Problem& p, const PrecomputeOptions& options,
                         PrecomputeTimings* timings) {
   const auto t0 = std::chrono::steady_clock::now();
+  // Before the basis: an r whose tables cannot fit is refused before minutes of eigensolves.
+  if (!p.scene.basis.file)
+    check_coefficient_memory(
+        p.scene.basis.size, p.fem->dofs().num_dofs(),
+        fmt::format("{}: basis.size = {}", p.scene.file.string(), p.scene.basis.size));
   BasisOptions bo;
   bo.progress = options.progress;
   const Basis basis = build_basis(p, bo);

@@ -21,6 +21,7 @@
 #include "common/cxx_name.hpp"
 #include "common/error.hpp"
 #include "common/input_file.hpp"
+#include "common/work_limits.hpp"
 #include "scene/toml_text_check.hpp"
 
 namespace stvkc {
@@ -529,7 +530,8 @@ Integrator Reader::read_integrator(const toml::table& root) const {
     in.dt = dt->value;
   }
   if (auto steps = integer(*t, p, "steps")) {
-    check(*steps, steps->value >= 0, "must be >= 0");
+    check(*steps, steps->value >= 0 && steps->value <= kMaxSteps, "must be from 0 to {}",
+          kMaxSteps);
     in.steps = steps->value;
   }
   if (auto beta = number(*t, p, "beta")) {
@@ -545,7 +547,8 @@ Integrator Reader::read_integrator(const toml::table& root) const {
     in.gamma = gamma->value;
   }
   if (auto n = integer(*t, p, "newton_iterations")) {
-    check(*n, n->value >= 1, "must be >= 1 (1 is one linearization per step)");
+    check(*n, n->value >= 1 && n->value <= kMaxNewtonIterations,
+          "must be from 1 to {} (1 is one linearization per step)", kMaxNewtonIterations);
     in.newton_iterations = n->value;
   }
   if (auto tolerance = number(*t, p, "tolerance")) {
@@ -553,7 +556,8 @@ Integrator Reader::read_integrator(const toml::table& root) const {
     in.tolerance = tolerance->value;
   }
   if (auto n = integer(*t, p, "max_newton_iterations")) {
-    check(*n, n->value >= 1, "must be >= 1");
+    check(*n, n->value >= 1 && n->value <= kMaxFullNewtonIterations, "must be from 1 to {}",
+          kMaxFullNewtonIterations);
     in.max_newton_iterations = n->value;
   }
   return in;

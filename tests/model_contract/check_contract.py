@@ -416,11 +416,13 @@ def cases():
     for key, value in (("integrator.dt", 0), ("integrator.dt", -1e-3), ("integrator.steps", -1),
                        ("integrator.beta", 0.6), ("integrator.beta", -0.1),
                        ("integrator.gamma", 0), ("integrator.newton_iterations", 0),
+                       ("integrator.newton_iterations", 101), ("integrator.steps", 10_000_001),
                        ("damping.mass", -1.0), ("damping.stiffness", -0.5),
                        ("codegen.scalar", "half"), ("codegen.form", "fast"),
                        ("basis.kind", "pca")):
         refuse("ranges", f"{key} = {value}", set_key(key, value))
     for key, value in (("integrator.beta", 0.0), ("integrator.steps", 0),
+                       ("integrator.steps", 10_000_000), ("integrator.newton_iterations", 100),
                        ("damping.mass", 0.0), ("codegen.form", "table")):
         accept("ranges", f"{key} = {value}", set_key(key, value))
     # 5. loads

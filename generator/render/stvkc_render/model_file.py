@@ -20,6 +20,8 @@ _HEX64 = re.compile(r"[0-9a-f]{64}\Z")
 ALIGN = 64
 MAX_R = 1000  # as the C++ reader: C4 alone holds ~1.3e11 numbers at r = 1000
 MAX_DEPTH = 64  # as the C++ reader (kMaxHeaderDepth): a model header nests four levels deep
+MAX_STEPS = 10_000_000  # as kMaxSteps (generator/common/work_limits.hpp)
+MAX_NEWTON_ITERATIONS = 100  # as kMaxNewtonIterations
 INT32 = (-2**31, 2**31 - 1)  # the integer keys the C++ reader stores as int
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
@@ -301,10 +303,11 @@ def load(path):
     damping_stiffness = _number(path, damping, "stiffness", "damping.", *nonneg)
     integ = _get(path, h, "integrator", (dict,))
     dt = _number(path, integ, "dt", "integrator.", lambda v: v > 0, " > 0")
-    steps = _int(path, integ, "steps", "integrator.", lo=0)
+    steps = _int(path, integ, "steps", "integrator.", lo=0, hi=MAX_STEPS)
     beta = _number(path, integ, "beta", "integrator.", lambda v: 0 <= v <= 0.5, " in [0, 0.5]")
     gamma = _number(path, integ, "gamma", "integrator.", lambda v: v > 0, " > 0")
-    newton = _int(path, integ, "newton_iterations", "integrator.", lo=1)
+    newton = _int(path, integ, "newton_iterations", "integrator.", lo=1,
+                  hi=MAX_NEWTON_ITERATIONS)
     codegen = _get(path, h, "codegen", (dict,))
     scalar = _choice(path, codegen, "scalar", ("double", "float"), "codegen.")
     form = _choice(path, codegen, "form", ("auto", "unrolled", "table"), "codegen.")

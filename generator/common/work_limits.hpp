@@ -1,0 +1,28 @@
+#pragma once
+// Upper limits on the work one command may start, so that a typo (steps = 1e9, newton_iterations =
+// 1000000000, --size 300) is a message naming the limit instead of hours of computing or an
+// allocation that fails after minutes. docs/limits.md lists them with the settings that raise
+// them; the model readers (both languages) apply the same integer limits as the scene reader.
+#include <cstdint>
+#include <string>
+
+namespace stvkc {
+
+inline constexpr int kMaxSteps = 10'000'000;
+inline constexpr int kMaxNewtonIterations = 100;       // integrator.newton_iterations (reduced)
+inline constexpr int kMaxFullNewtonIterations = 1000;  // integrator.max_newton_iterations
+
+// The estimated memory of a precompute (C4, C3 and the blocks they are made from), and the
+// estimated size of a trajectory CSV, above which a command refuses to start.
+inline constexpr std::uintmax_t kMaxPrecomputeBytes = std::uintmax_t{4} << 30;
+inline constexpr std::uintmax_t kMaxOutputBytes = std::uintmax_t{16} << 30;
+inline constexpr const char* kMaxMemorySetting = "STVKC_MAX_MEMORY_BYTES";
+inline constexpr const char* kMaxOutputSetting = "STVKC_MAX_OUTPUT_BYTES";
+
+// `default_limit`, or the positive integer in the environment variable `setting` when it is set.
+std::uintmax_t limit_from_environment(const char* setting, std::uintmax_t default_limit);
+
+// "8.2 GB": a byte count for messages.
+std::string human_bytes(double bytes);
+
+}  // namespace stvkc
