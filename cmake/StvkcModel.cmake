@@ -160,12 +160,14 @@ function(stvk_add_model target)
     list(APPEND _render_args --name "${ARG_NAME}")
   endif()
   file(GLOB _templates CONFIGURE_DEPENDS "${STVKC_TEMPLATES_DIR}/*.j2")
-  # The keyword list and the scene defaults are generator/common/cxx_keywords.inc and
+  # The name lists and the scene defaults are generator/common/cxx_keywords.inc (and
+  # cxx_taken_names.inc) and
   # generator/scene/scene_defaults.inc in the source tree and copies inside the package in an
   # install (the C++ side includes them, the renderer parses them).
   file(GLOB _render_sources CONFIGURE_DEPENDS "${STVKC_RENDER_SCRIPT}/*.py"
        "${STVKC_RENDER_SCRIPT}/stvkc_render/*.py" "${STVKC_RENDER_SCRIPT}/stvkc_render/*.inc"
        "${STVKC_RENDER_SCRIPT}/../common/cxx_keywords.inc"
+       "${STVKC_RENDER_SCRIPT}/../common/cxx_taken_names.inc"
        "${STVKC_RENDER_SCRIPT}/../scene/scene_defaults.inc")
   add_custom_command(
     OUTPUT ${_outputs}
@@ -219,6 +221,7 @@ if(PROJECT_NAME STREQUAL "stvkc" AND CMAKE_CURRENT_LIST_DIR STREQUAL "${PROJECT_
             PATTERN "__pycache__" EXCLUDE)
     # The data files the C++ side includes and the renderer parses (one list, one set of defaults).
     install(FILES "${PROJECT_SOURCE_DIR}/generator/common/cxx_keywords.inc"
+                  "${PROJECT_SOURCE_DIR}/generator/common/cxx_taken_names.inc"
                   "${PROJECT_SOURCE_DIR}/generator/scene/scene_defaults.inc"
             DESTINATION "${_share}/render/stvkc_render")
     install(DIRECTORY "${PROJECT_SOURCE_DIR}/templates/" DESTINATION "${_share}/templates"

@@ -644,6 +644,22 @@ TEST_F(BadInput, WorkBeyondTheLimits) {
   EXPECT_FALSE(fs::exists(dir_ / "m.json"));
 }
 
+// Names that pass the identifier rule but would not compile as stvk::models::<name>: refused by
+// the scene reader and by generate --name, with the reason.
+TEST_F(BadInput, NamesTheGeneratedCodeCannotTake) {
+  for (const char* name : {"std", "Eigen", "errno", "assert", "NULL", "EOF"}) {
+    write("s.toml", replaced(beam_scene(), "name = \"beam\"", fmt::format("name = \"{}\"", name)));
+    expect_error("precompute s.toml -o m.json",
+                 {"s.toml:1: name", "already used by the generated code"});
+  }
+  write_model();
+  expect_error("generate m.json -o out --name errno",
+               {"--name 'errno' is already used by the generated code", "pass another name"});
+  expect_error("generate m.json -o out --name " + std::string(65, 'b'),
+               {"is longer than 64 characters"});
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
 // ---- the command line itself -----------------------------------------------------------------
 
 TEST_F(BadInput, UsageErrorsExitWithTwo) {

@@ -413,6 +413,14 @@ std::vector<BadScene> bad_scenes() {
        "C++ identifier"},
       {"name_keyword", edit("name = \"beam\"", "name = \"class\""), 1, "name", "C++ keyword"},
       {"name_reserved", edit("name = \"beam\"", "name = \"my__beam\""), 1, "name", "reserved"},
+      // Not keywords, but the generated stvk::models::<name> would not compile (a namespace
+      // hiding ::std, or a macro expanding inside `namespace errno {`).
+      {"name_std", edit("name = \"beam\"", "name = \"std\""), 1, "name = \"std\"",
+       "already used by the generated code"},
+      {"name_errno", edit("name = \"beam\"", "name = \"errno\""), 1, "name", "a macro"},
+      {"name_linux", edit("name = \"beam\"", "name = \"linux\""), 1, "name", "already used"},
+      {"name_too_long", edit("name = \"beam\"", "name = \"" + std::string(65, 'b') + "\""), 1,
+       "name", "longer than 64 characters"},
       {"youngs_modulus_negative", edit("youngs_modulus = 1.0e6", "youngs_modulus = -1"), 5,
        "material.youngs_modulus = -1", "must be > 0"},
       {"youngs_modulus_zero", edit("youngs_modulus = 1.0e6", "youngs_modulus = 0.0"), 5,

@@ -509,20 +509,8 @@ ReducedModel read_model(const std::filesystem::path& header) {
   constexpr int kMaxInt = std::numeric_limits<int>::max();
   ReducedModel m;
   m.name = rd.get<std::string>(j, "name");
-  switch (check_cxx_name(m.name)) {
-    case NameProblem::None:
-      break;
-    case NameProblem::NotIdentifier:
-      fail("{}: name '{}' is not a C++ identifier (letters, digits and _); rename the scene", file,
-           m.name);
-    case NameProblem::Keyword:
-      fail("{}: name '{}' is a C++ keyword; rename the scene", file, m.name);
-    case NameProblem::Reserved:
-      fail(
-          "{}: name '{}' is reserved in C++ (contains __ or starts with _ and a capital); rename "
-          "the scene",
-          file, m.name);
-  }
+  if (const NameProblem problem = check_cxx_name(m.name); problem != NameProblem::None)
+    fail("{}: name '{}' {}; rename the scene", file, m.name, name_problem_text(problem));
   m.dim = rd.get_in<int>(j, "dim", 2, 3);
   m.r = rd.get_in<int>(j, "r", 1, kMaxReducedSize);
   const int r = m.r, P = m.num_pairs();

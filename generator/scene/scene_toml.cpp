@@ -338,6 +338,7 @@ std::string Reader::read_name(const toml::table& root) const {
   check(name, problem != NameProblem::Keyword, "is a C++ keyword; choose another name");
   check(name, problem != NameProblem::Reserved,
         "is reserved in C++ (contains __ or starts with _ and a capital); choose another name");
+  check(name, problem == NameProblem::None, "{}; choose another name", name_problem_text(problem));
   return name.value;
 }
 

@@ -404,9 +404,10 @@ def cases():
     accept("keys", "an unknown key", header_fn(lambda h: h.update(comment="hand-made")))
     # 3. the name
     for name in ("class", "final", "co_await", "and", "9lives", "a-b", "", "__x", "a__b", "_Foo",
-                 "name with spaces"):
+                 "name with spaces", "std", "stvk", "Eigen", "errno", "assert", "NULL", "EOF",
+                 "linux", "b" * 65):
         refuse("name", f"name '{name}'", set_key("name", name))
-    for name in ("_foo", "Beam2", "classy"):
+    for name in ("_foo", "Beam2", "classy", "Std", "errno2", "b" * 64):
         accept("name", f"name '{name}'", set_key("name", name))
     # 4. r, dim, integrator and damping ranges, choices
     for r in (0, -1, 1001, 2**31):

@@ -26,8 +26,11 @@ INT32 = (-2**31, 2**31 - 1)  # the integer keys the C++ reader stores as int
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
 
-def _keyword_file():
-    return data_files.find("cxx_keywords.inc", "common")
+MAX_NAME_LENGTH = 64  # as kMaxNameLength (generator/common/cxx_name.hpp)
+
+
+def _name_file(name):
+    return data_files.find(name, "common")
 
 
 def _read_keywords(path):
@@ -36,8 +39,9 @@ def _read_keywords(path):
         return frozenset(line.split('"')[1] for line in f if line.lstrip().startswith('"'))
 
 
-# ONE list with the C++ readers (generator/common/cxx_name.hpp includes the same file).
-CXX_KEYWORDS = _read_keywords(_keyword_file())
+# ONE list with the C++ readers (generator/common/cxx_name.hpp includes the same files).
+CXX_KEYWORDS = _read_keywords(_name_file("cxx_keywords.inc"))
+CXX_TAKEN_NAMES = _read_keywords(_name_file("cxx_taken_names.inc"))
 
 
 class ModelFileError(Exception):
@@ -94,10 +98,15 @@ def name_problem(name):
     generator/common/cxx_name.hpp (the scene reader and the C++ model reader apply it too)."""
     if not isinstance(name, str) or not _IDENT.match(name):
         return "is not a C++ identifier (letters, digits and _, not starting with a digit)"
+    if len(name) > MAX_NAME_LENGTH:
+        return f"is longer than {MAX_NAME_LENGTH} characters"
     if name in CXX_KEYWORDS:
         return "is a C++ keyword"
     if "__" in name or re.match(r"_[A-Z]", name):
         return "is reserved in C++ (contains __ or starts with _ and a capital)"
+    if name in CXX_TAKEN_NAMES:
+        return ("is already used by the generated code or the standard headers (a namespace or "
+                "a macro such as std, Eigen, errno, assert)")
     return None
 
 
