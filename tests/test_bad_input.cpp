@@ -660,6 +660,26 @@ TEST_F(BadInput, NamesTheGeneratedCodeCannotTake) {
   EXPECT_FALSE(fs::exists(dir_ / "out"));
 }
 
+// The renderer's failures read like every other command's: `stvkc generate: error: <file>: ...`,
+// exit 1, never a Python traceback or the renderer's own usage (they used to be, for -o onto a
+// file, a payload that is a directory and a directory where an output file goes).
+TEST_F(BadInput, GenerateErrorsInOneStyle) {
+  write_model();
+  write("afile", "x");
+  const auto expect_clean = [&](const std::string& args, const std::string& needle) {
+    const Outcome run = stvkc(args);
+    expect_error(args, {needle});
+    EXPECT_EQ(run.output.find("Traceback"), std::string::npos) << run.output;
+    EXPECT_EQ(run.output.find("usage:"), std::string::npos) << run.output;
+  };
+  expect_clean("generate m.json -o afile", "afile: cannot create the output folder");
+  fs::create_directories(dir_ / "out" / "beam.hpp");
+  expect_clean("generate m.json -o out", "beam.hpp: is a directory where the output file goes");
+  fs::rename(dir_ / "m.bin", dir_ / "m.bin.real");
+  fs::create_directory(dir_ / "m.bin");
+  expect_clean("generate m.json -o out2", "m.bin: is a directory, not a model payload");
+}
+
 // ---- the command line itself -----------------------------------------------------------------
 
 TEST_F(BadInput, UsageErrorsExitWithTwo) {

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <string_view>
 #include <tuple>
 
 #include "common/input_file.hpp"
@@ -131,7 +132,8 @@ TEST_P(HostileFiles, RefusedWithWhatItIs) {
   SCOPED_TRACE(
       fmt::format("stvkc {} with {} a {}\n{}", reader.command, reader.file, hostile.label, output));
   EXPECT_EQ(status, 1);
-  EXPECT_NE(output.find(": error: "), std::string::npos);
+  const std::string command(reader.command, std::string_view(reader.command).find(' '));
+  EXPECT_NE(output.find(fmt::format("stvkc {}: error: ", command)), std::string::npos);
   EXPECT_NE(output.find(fmt::format("{}: ", reader.file)), std::string::npos);
   EXPECT_NE(output.find(hostile.needle), std::string::npos) << "missing: " << hostile.needle;
   EXPECT_EQ(output.find("Traceback"), std::string::npos);

@@ -15,7 +15,8 @@ int cmd_generate(const GenerateArgs& o) {
   if (const NameProblem problem = check_cxx_name(o.name);
       !o.name.empty() && problem != NameProblem::None)
     fail("--name '{}' {}; pass another name", o.name, name_problem_text(problem));
-  const ProcessResult r = run_renderer({o.model, o.out_dir, o.form, o.scalar, o.name});
+  const ProcessResult r =
+      run_renderer({o.model, o.out_dir, o.form, o.scalar, o.name, "stvkc generate"});
   std::fputs(r.out.c_str(), stdout);
   std::fputs(r.err.c_str(), stderr);
   return r.exit_code;

@@ -10,6 +10,7 @@ ProcessResult run_renderer(const RenderRequest& q) {
   if (!q.form.empty()) cmd.insert(cmd.end(), {"--form", q.form});
   if (!q.scalar.empty()) cmd.insert(cmd.end(), {"--scalar", q.scalar});
   if (!q.name.empty()) cmd.insert(cmd.end(), {"--name", q.name});
+  if (!q.program.empty()) cmd.insert(cmd.end(), {"--program", q.program});
   return run_process(cmd);
 }
 

@@ -158,6 +158,45 @@ class ModelFileChecks(Fixture):
         self.assertIn("payload", err.getvalue())
 
 
+    def test_one_error_style_without_usage_or_traceback(self):
+        """As `stvkc generate` runs it: every failure starts with the program's name, a bad
+        --name is a message (not argparse's usage block), and an unexpected exception is an
+        internal error with exit 3, not a traceback."""
+        p = self.make()
+        out = os.path.join(self.tmp, "out")
+        for args, rc, needle in (
+                (["--name", "std"], 1, "stvkc generate: error: --name 'std' is already used"),
+                (["--name", "a-b"], 1, "stvkc generate: error: --name 'a-b' is not a C++"),
+                (["--form", "fast"], 2, "stvkc generate: error: argument --form")):
+            err = io.StringIO()
+            with redirect_stderr(err):
+                with self.assertRaises(SystemExit) if rc == 2 else _nothing() as exit_:
+                    self.assertEqual(cli.main([p, "-o", out, "--program", "stvkc generate"]
+                                              + args), rc)
+            if rc == 2:
+                self.assertEqual(exit_.exception.code, 2)
+            self.assertIn(needle, err.getvalue())
+            self.assertNotIn("usage:", err.getvalue())
+        real_render = cli.render
+        cli.render = lambda *a, **k: 1 / 0
+        try:
+            err = io.StringIO()
+            with redirect_stderr(err):
+                self.assertEqual(cli.main([p, "-o", out, "--program", "stvkc generate"]), 3)
+        finally:
+            cli.render = real_render
+        self.assertIn("stvkc generate: internal error: ZeroDivisionError", err.getvalue())
+        self.assertNotIn("Traceback", err.getvalue())
+
+
+class _nothing:
+    def __enter__(self):
+        return None
+
+    def __exit__(self, *exc):
+        return False
+
+
 class Rendering(Fixture):
     def test_deterministic_and_no_absolute_paths(self):
         p = self.make("--loads", "2", "--embed-mesh", "--mass-nonidentity")

@@ -181,8 +181,45 @@ def _plan_model(path, form_requested, size):
             "outputs": forms.output_files(name, form, bool(codegen["embed_mesh"]))}
 
 
+class _Parser(argparse.ArgumentParser):
+    """Usage errors in the one error style: `PROG: error: ...` and exit 2, without argparse's
+    usage block (stvkc generate runs this with --program "stvkc generate")."""
+
+    program = "stvkc_render"
+
+    def error(self, message):
+        print(f"{self.program}: error: {message}; see --help for the options", file=sys.stderr)
+        sys.exit(2)
+
+
+def _program(argv):
+    """The name messages start with: --program's value, else stvkc_render."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if "--program" in argv[:-1]:
+        return argv[argv.index("--program") + 1]
+    return "stvkc_render"
+
+
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="stvkc_render", description=__doc__.splitlines()[0])
+    """Every failure is one line, `PROG: error: ...` naming the file and what to do (exit 1;
+    2 for usage); anything else that escapes is a bug, reported as an internal error (exit 3)
+    instead of a traceback."""
+    program = _program(argv)
+    try:
+        return _main(argv, program)
+    except (RecursionError, MemoryError) as e:
+        print(f"{program}: error: the input is too large or too deeply nested to render "
+              f"({type(e).__name__}); check the model file", file=sys.stderr)
+        return 1
+    except Exception as e:  # noqa: BLE001 - the one place a bug becomes a message
+        print(f"{program}: internal error: {type(e).__name__}: {e}; please report it with the "
+              f"model file", file=sys.stderr)
+        return 3
+
+
+def _main(argv, program):
+    _Parser.program = program
+    ap = _Parser(prog=program, description=__doc__.splitlines()[0])
     ap.add_argument("model", nargs="?", help="the model header NAME.json (NAME.bin beside it)")
     ap.add_argument("-o", "--output", help="the folder to write NAME.hpp (and NAME.cpp) into")
     ap.add_argument("--form", choices=["auto", "unrolled", "table"],
@@ -201,6 +238,7 @@ def main(argv=None):
                     help="fail unless the form resolves to this one (a build system that planned "
                          "its output files with --plan passes the planned form)")
     ap.add_argument("--quiet", action="store_true", help="no summary on stderr")
+    ap.add_argument("--program", default="stvkc_render", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     try:
         if args.plan:
@@ -217,34 +255,36 @@ def main(argv=None):
         if not args.model or not args.output:
             ap.error("need MODEL.json and -o DIR")
         if args.name is not None and not model_file.is_identifier(args.name):
-            ap.error(f"--name '{args.name}' is not a usable C++ identifier")
+            raise model_file.ModelFileError(f"--name '{args.name}' "
+                                            f"{model_file.name_problem(args.name)}; pass another "
+                                            f"name")
         model = model_file.load(args.model)
         for warning in model.warnings:
-            print(f"stvkc_render: warning: {warning}", file=sys.stderr)
+            print(f"{program}: warning: {warning}", file=sys.stderr)
         files, ctx = render(model, args.form or model.form, args.scalar or model.scalar,
                             args.name, args.templates)
     except (model_file.ModelFileError, input_file.InputFileError) as e:
-        print(f"stvkc_render: error: {e}", file=sys.stderr)
+        print(f"{program}: error: {e}", file=sys.stderr)
         return 1
     except literals.LiteralError as e:
-        print(f"stvkc_render: error: {args.model}: {e}", file=sys.stderr)
+        print(f"{program}: error: {args.model}: {e}", file=sys.stderr)
         return 1
     if args.expect_form and ctx["form"] != args.expect_form:
-        print(f"stvkc_render: error: {args.model}: the form resolves to {ctx['form']} (r = "
+        print(f"{program}: error: {args.model}: the form resolves to {ctx['form']} (r = "
               f"{model.r}), but the build planned {args.expect_form} at configure time; re-run "
               f"cmake", file=sys.stderr)
         return 1
     kernel = ctx["kernel"]
     if ctx["form"] == "unrolled" and kernel["terms"] > forms.UNROLLED_TERM_WARNING:
-        print(f"stvkc_render: warning: the unrolled kernel has {kernel['terms']} terms (r = "
+        print(f"{program}: warning: the unrolled kernel has {kernel['terms']} terms (r = "
               f"{model.r}); compilers slow down sharply past about "
               f"{forms.UNROLLED_TERM_WARNING}: use --form table", file=sys.stderr)
     try:
         write_outputs(files, args.output, ctx["name"])
     except OutputError as e:
-        print(f"stvkc_render: error: {e}", file=sys.stderr)
+        print(f"{program}: error: {e}", file=sys.stderr)
         return 1
     if not args.quiet:
-        print(f"stvkc_render: {ctx['name']}: r = {model.r}, {ctx['form']}, {ctx['scalar']} -> "
+        print(f"{program}: {ctx['name']}: r = {model.r}, {ctx['form']}, {ctx['scalar']} -> "
               f"{', '.join(sorted(files))}", file=sys.stderr)
     return 0
