@@ -680,6 +680,62 @@ TEST_F(BadInput, GenerateErrorsInOneStyle) {
   expect_clean("generate m.json -o out2", "m.bin: is a directory, not a model payload");
 }
 
+// Messages that say the real cause, and warnings (stderr, exit 0) for legal input that is surely
+// not what was meant.
+TEST_F(BadInput, MessagesWithTheRealCause) {
+  write_grid(dir_ / "grid", 2, 1);
+  write("s.toml",
+        replaced(beam_scene("grid.ele"), "linear_modes = 3\nsize = 4\n", "file = \"u.txt\"\n"));
+  // 12 rows (all DOFs) of 2 columns; rows 0, 1, 6, 7 are the clamped vertices 0 and 3.
+  const auto basis = [](double scale, bool zero_second) {
+    std::string rows;
+    for (int d = 0; d < 12; ++d) {
+      const bool fixed = d == 0 || d == 1 || d == 6 || d == 7;
+      rows += fixed ? std::string("0 0\n")
+                    : fmt::format("{} {}\n", scale * d, zero_second ? 0.0 : scale * (d % 3 + 1));
+    }
+    return rows;
+  };
+  write("u.txt", basis(1.0, true));
+  expect_error("precompute s.toml -o m.json",
+               {"u.txt: basis vector 1 is all zero; remove it or lower the basis size"});
+  // Valid, only scaled: not "rank-deficient" (its mass norm overflowed to inf).
+  write("u.txt", basis(1e300, false));
+  expect_ok("precompute s.toml -o m.json --quiet");
+  // A UTF-8 byte-order mark is an encoding marker, not a first character of the first token.
+  write("u.txt", "\xEF\xBB\xBF" + basis(1.0, false));
+  write("s.toml", "\xEF\xBB\xBF" + slurp(dir_ / "s.toml"));
+  expect_ok("precompute s.toml -o m.json --quiet");
+  write("grid.msh", std::string("\xEF\xBB\xBF") + kGrid22);
+  write("g.toml", beam_scene("grid.msh"));
+  expect_ok("modes g.toml -n 2");
+
+  // A point load on the clamped vertex 0 only: exit 0 and u = 0, now with a warning.
+  write("p.toml", beam_scene(kBeam.string(),
+                             "[[loads]]\nkind = \"point\"\nvertices = [0]\nforce = [0.0, -5.0]\n"));
+  Outcome run = stvkc("static p.toml --full --quiet -o u.csv");
+  EXPECT_TRUE(run.exited && run.status == 0) << run.output;
+  EXPECT_NE(run.output.find("stvkc: warning: p.toml:20: loads[1]"), std::string::npos)
+      << run.output;
+  EXPECT_NE(run.output.find("acts on fixed vertices only"), std::string::npos) << run.output;
+  // Central differences at 100 times the coarse beam's explicit limit.
+  write("e.toml", replaced(beam_scene(), "steps = 5", "steps = 5\nbeta = 0.0\ndt = 0.5"));
+  run = stvkc("simulate e.toml --reduced --quiet -o t.csv");
+  EXPECT_TRUE(run.exited) << run.output;
+  EXPECT_NE(run.output.find("times the explicit limit 2/omega_max"), std::string::npos)
+      << run.output;
+  // A report size given twice is compared once; the warning and the -o check both come before
+  // any work (here -o names a file, so the report stops there, in milliseconds).
+  write("afile", "x");
+  run = stvkc("report e.toml --sizes 3,3 --quiet -o afile");
+  EXPECT_NE(run.output.find("stvkc: warning: report --sizes lists 3 more than once"),
+            std::string::npos)
+      << run.output;
+  EXPECT_NE(run.output.find("stvkc report: error: afile: cannot create the report folder"),
+            std::string::npos)
+      << run.output;
+}
+
 // ---- the command line itself -----------------------------------------------------------------
 
 TEST_F(BadInput, UsageErrorsExitWithTwo) {

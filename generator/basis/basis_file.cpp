@@ -79,6 +79,7 @@ Eigen::MatrixXd read_basis_file(const std::filesystem::path& file, const std::st
   in.what = "basis file";
   in.fix = "check basis.file in the scene";
   in.limit = kMaxBasisBytes;
+  in.text = true;
   if (file.string() != name) in.looked_at = fmt::format("(looked at {})", file.string());
   return parse_basis(read_input_file(in), name, dofs);
 }

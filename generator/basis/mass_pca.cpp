@@ -2,6 +2,7 @@
 
 #include <Eigen/SVD>
 #include <Eigen/SparseCholesky>
+#include <cmath>
 
 #include "common/error.hpp"
 
@@ -16,6 +17,16 @@ void fix_signs(Eigen::MatrixXd& U) {
 }
 
 void mass_orthonormalize(Eigen::MatrixXd& U, const SparseMatrix& M, const std::string& what) {
+  // Each column scaled by a power of two to a largest entry in [1, 2): exact, so a usual basis
+  // gives the same bits, and a valid basis scaled by 1e300 no longer overflows its mass norm to
+  // inf and looks rank-deficient. An all-zero column is named as such (it was "dependent on
+  // vectors 0 to -1").
+  for (Eigen::Index i = 0; i < U.cols(); ++i) {
+    const double largest = U.col(i).cwiseAbs().maxCoeff();
+    if (!(largest > 0))
+      fail("{}: basis vector {} is all zero; remove it or lower the basis size", what, i);
+    U.col(i) *= std::ldexp(1.0, -std::ilogb(largest));
+  }
   const Eigen::MatrixXd MU0 = M * U;
   for (int pass = 0; pass < 2; ++pass) {
     for (Eigen::Index i = 0; i < U.cols(); ++i) {

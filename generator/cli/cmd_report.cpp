@@ -1,12 +1,14 @@
 // stvkc report SCENE [--sizes 5,10,20,30] [--bases lma,md] [-o DIR]: error against run time.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iterator>
 #include <string_view>
 
 #include "cli/commands.hpp"
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
+#include "common/warning.hpp"
 #include "report/report.hpp"
 #include "report/report_plots.hpp"
 #include "report/report_table.hpp"
@@ -25,7 +27,12 @@ ReportArgs default_report_args() {
 int cmd_report(const ReportArgs& a) {
   ReportOptions o;
   o.scene = a.scene;
+  // A size given twice would be precomputed, compiled and timed twice for one row.
   o.sizes = a.sizes;
+  std::sort(o.sizes.begin(), o.sizes.end());
+  if (const auto dup = std::adjacent_find(o.sizes.begin(), o.sizes.end()); dup != o.sizes.end())
+    warn("report --sizes lists {} more than once; each size is compared once", *dup);
+  o.sizes.erase(std::unique(o.sizes.begin(), o.sizes.end()), o.sizes.end());
   o.bases = a.bases;
   o.projection_steps = a.projection_steps;
   o.progress = !a.quiet;

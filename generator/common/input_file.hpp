@@ -18,6 +18,9 @@ struct InputFile {
   std::string fix = "check the path";
   std::uintmax_t limit = 0;  // the default limit in bytes (kMax...Bytes below)
   std::string looked_at;     // appended to "not found" ("(looked for /abs/path)"), may be empty
+  // A text file: a leading UTF-8 byte-order mark (editors on Windows write one) is dropped, as
+  // the JSON readers do, instead of becoming an invisible first character of the first token.
+  bool text = false;
 };
 
 // Default limits; STVKC_MAX_INPUT_BYTES, when set, replaces every one of them (both languages).

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "common/error.hpp"
+#include "common/warning.hpp"
 #include "mesh/mesh_check.hpp"
 #include "scene/selection.hpp"
 
@@ -77,6 +78,13 @@ std::vector<NodalLoad> assemble_loads(const StvkFem<kDim>& fem, const Scene& sce
         break;
       }
     }
+    // Legal, but the load then moves nothing (exit 0 and u = 0 used to be the only sign).
+    bool on_free = false;
+    for (int d = 0; d < fem.dofs().num_dofs() && !on_free; ++d)
+      on_free = n.force[d] != 0.0 && fem.dofs().free_index(d) >= 0;
+    if (!on_free && n.force.cwiseAbs().maxCoeff() > 0.0)
+      warn("{}: the load acts on fixed vertices only, so it moves nothing; select free vertices",
+           context);
     out.push_back(std::move(n));
   }
   return out;

@@ -29,6 +29,7 @@ std::string read_mesh_text(const std::filesystem::path& file, const std::string&
   in.what = "mesh file";
   in.fix = "check the mesh path in the scene";
   in.limit = kMaxMeshBytes;
+  in.text = true;
   in.looked_at = looked_at(file, display_name);
   return read_input_file(in);
 }

@@ -672,6 +672,7 @@ Scene read_scene(const std::filesystem::path& file) {
   in.what = "scene file";
   in.fix = "pass the path of a scene.toml";
   in.limit = kMaxSceneBytes;
+  in.text = true;
   in.looked_at = fmt::format("(looked for {})", std::filesystem::absolute(file, ec).string());
   return parse_scene(read_input_file(in), file);
 }

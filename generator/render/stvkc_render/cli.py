@@ -123,7 +123,7 @@ def plan(path, form_requested, size=None):
         return _plan_model(path, form_requested, size)
     try:
         scene = tomllib.loads(input_file.read(path, "scene file", "pass the path of a scene.toml",
-                                              input_file.MAX_SCENE_BYTES).decode("utf-8"))
+                                              input_file.MAX_SCENE_BYTES).decode("utf-8-sig"))
     except input_file.InputFileError as e:
         raise model_file.ModelFileError(str(e)) from None
     except UnicodeDecodeError as e:
