@@ -27,9 +27,12 @@ target_include_directories(fuzz_scene PRIVATE ${PROJECT_SOURCE_DIR}/generator)
 target_compile_definitions(fuzz_scene PRIVATE TOML_HEADER_ONLY=1)
 target_link_libraries(fuzz_scene PRIVATE Eigen3::Eigen fmt::fmt)
 
-foreach(_target IN ITEMS gmsh triangle basis model)
+foreach(_target IN ITEMS gmsh triangle basis model model_header)
   stvkc_fuzz_target(fuzz_${_target} fuzz_${_target}.cpp)
   target_link_libraries(fuzz_${_target} PRIVATE stvkc_core)
 endforeach()
-target_link_libraries(fuzz_model PRIVATE nlohmann_json::nlohmann_json)  # mutates the header
-add_custom_target(stvkc_fuzz DEPENDS fuzz_scene fuzz_gmsh fuzz_triangle fuzz_basis fuzz_model)
+# Both model targets edit the header as JSON.
+target_link_libraries(fuzz_model PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(fuzz_model_header PRIVATE nlohmann_json::nlohmann_json)
+add_custom_target(stvkc_fuzz DEPENDS fuzz_scene fuzz_gmsh fuzz_triangle fuzz_basis fuzz_model
+                                     fuzz_model_header)
