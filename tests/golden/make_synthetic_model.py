@@ -18,6 +18,10 @@ import random
 import struct
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
+                                "generator", "render"))
+from stvkc_render import model_file  # noqa: E402  (seal_header: the digest both readers check)
+
 ALIGN = 64
 
 
@@ -126,7 +130,7 @@ def build(args):
     stem = os.path.splitext(os.path.basename(args.output))[0]
     header = {
         "format": "stvkc-model",
-        "format_version": 1,
+        "format_version": 2,
         "name": args.name,
         "dim": 2,
         "r": r,
@@ -180,8 +184,9 @@ def main(argv=None):
     os.makedirs(out_dir, exist_ok=True)
     with open(os.path.join(out_dir, header["payload"]["file"]), "wb") as f:
         f.write(payload)
-    with open(args.output, "w", encoding="utf-8", newline="\n") as f:
-        f.write(json.dumps(header, indent=2) + "\n")
+    header["header_sha256"] = model_file.UNSEALED
+    with open(args.output, "wb") as f:
+        f.write(model_file.seal_header((json.dumps(header, indent=2) + "\n").encode()))
     return 0
 
 

@@ -94,11 +94,21 @@ class Fixture(unittest.TestCase):
 
 class ModelFileChecks(Fixture):
     def edit_header(self, path, fn):
+        """A deliberate hand edit: header_sha256 is re-sealed, so the checks behind it run."""
         with open(path) as f:
             h = json.load(f)
         fn(h)
-        with open(path, "w") as f:
+        with open(path, "wb") as f:
+            f.write(model_file.seal_header(json.dumps(h, indent=2).encode()))
+
+    def test_edit_without_resealing_is_refused(self):
+        p = self.make()
+        with open(p) as f:
+            h = json.load(f)
+        h["integrator"]["dt"] *= 2
+        with open(p, "w") as f:
             json.dump(h, f, indent=2)
+        self.assertRefused(p, "does not match its header_sha256")
 
     def assertRefused(self, path, *words):
         with self.assertRaises(model_file.ModelFileError) as e:
