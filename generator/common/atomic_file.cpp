@@ -30,7 +30,10 @@ AtomicFile::AtomicFile(std::filesystem::path target, std::string what)
     fail("{}: is a directory; cannot write the {} there, name a file", target_.string(), what_);
   const std::filesystem::path folder =
       target_.has_parent_path() ? target_.parent_path() : std::filesystem::path(".");
-  std::string name = (folder / ("." + target_.filename().string() + ".tmp.XXXXXX")).string();
+  // Built by append: GCC 12 warns (-Wrestrict, a false positive) on "." + std::string here.
+  std::string hidden(1, '.');
+  hidden.append(target_.filename().string()).append(".tmp.XXXXXX");
+  std::string name = (folder / hidden).string();
   const int fd = ::mkstemp(name.data());
   if (fd < 0)
     fail("{}: cannot open for writing ({}); check that the folder exists and is writable",
