@@ -617,6 +617,14 @@ TEST_F(BadInput, StaleModelIsRefused) {
   expect_error("static beam.toml --reduced --model m.json",
                {"m.json: precomputed from another version of the scene beam.toml",
                 "re-run `stvkc precompute beam.toml -o m.json`"});
+  // Triangle files: the scene names the .ele, but an edited .node changes the mesh as much.
+  write_grid(dir_ / "grid", 2, 1);
+  write("grid.toml", beam_scene("grid.ele"));
+  expect_ok("precompute grid.toml -o g.json --quiet");
+  expect_ok("static grid.toml --reduced --model g.json --quiet");
+  write("grid.node", replaced(slurp(dir_ / "grid.node"), "5 1 1", "5 1.1 1"));
+  expect_error("static grid.toml --reduced --model g.json",
+               {"g.json: precomputed from another version of the mesh", "grid.ele"});
 }
 
 // Work that cannot finish or cannot fit is refused before it starts, naming the limit and the

@@ -3,6 +3,7 @@
 #include "cli/commands.hpp"
 #include "common/sha256.hpp"
 #include "fem/problem.hpp"
+#include "mesh/mesh_io.hpp"
 #include "model/model_file.hpp"
 #include "reduced/precompute.hpp"
 #include "reduced/reduced_model.hpp"
@@ -34,17 +35,19 @@ ReducedModel reduced_model_for(const SolveChoice& choice, const Problem& p) {
     // A model of an edited mesh or scene runs with exit 0 and a wrong trajectory (its basis and
     // tables are of the old one), so the SHA-256s the precompute recorded must still match.
     const auto refuse_stale = [&](const std::string& recorded, const std::filesystem::path& now,
-                                  const char* what) {
-      if (recorded.empty() || !std::filesystem::is_regular_file(now)) return;
-      const std::string digest = sha256_file(now);
-      if (digest != recorded)
+                                  const char* what, const std::string& digest) {
+      if (recorded.empty() || digest.empty()) return;
+      // A Triangle model precomputed before mesh_sha256 covered the .node recorded the .ele's.
+      if (digest != recorded && !(what == std::string_view("mesh") && recorded == sha256_file(now)))
         fail(
             "{}: precomputed from another version of the {} {} (SHA-256 {:.12}…, now {:.12}…); "
             "re-run `stvkc precompute {} -o {}`",
             file, what, now.string(), recorded, digest, p.scene.file.string(), file);
     };
-    refuse_stale(m.provenance.scene_sha256, p.scene.file, "scene");
-    refuse_stale(m.provenance.mesh_sha256, p.scene.mesh_file, "mesh");
+    if (std::filesystem::is_regular_file(p.scene.file))
+      refuse_stale(m.provenance.scene_sha256, p.scene.file, "scene", sha256_file(p.scene.file));
+    refuse_stale(m.provenance.mesh_sha256, p.scene.mesh_file, "mesh",
+                 mesh_sha256(p.scene.mesh_file));
     return m;
   }
   PrecomputeOptions o;

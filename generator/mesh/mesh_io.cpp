@@ -6,6 +6,7 @@
 
 #include "common/error.hpp"
 #include "common/input_file.hpp"
+#include "common/sha256.hpp"
 #include "mesh/mesh_gmsh.hpp"
 #include "mesh/mesh_triangle.hpp"
 
@@ -32,6 +33,19 @@ std::string read_mesh_text(const std::filesystem::path& file, const std::string&
   in.text = true;
   in.looked_at = looked_at(file, display_name);
   return read_input_file(in);
+}
+
+std::string mesh_sha256(const std::filesystem::path& file) {
+  std::error_code ec;
+  const std::string ext = file.extension().string();
+  if (ext != ".node" && ext != ".ele")
+    return std::filesystem::is_regular_file(file, ec) ? sha256_file(file) : std::string();
+  auto node = file, ele = file;
+  node.replace_extension(".node");
+  ele.replace_extension(".ele");
+  if (!std::filesystem::is_regular_file(node, ec) || !std::filesystem::is_regular_file(ele, ec))
+    return {};
+  return sha256_hex(fmt::format("node {}\nele {}\n", sha256_file(node), sha256_file(ele)));
 }
 
 Mesh read_mesh(const std::filesystem::path& file, const std::string& display_name) {

@@ -16,4 +16,9 @@ Mesh read_mesh(const std::filesystem::path& file, const std::string& display_nam
 // The whole text of a mesh file; a missing or unreadable file is an error naming display_name.
 std::string read_mesh_text(const std::filesystem::path& file, const std::string& display_name);
 
+// The SHA-256 a model records for its mesh: of the file, or for Triangle files of both the .node
+// and the .ele (either one names the pair, and an edited .node changes the mesh as much). Empty
+// when the files are not there (a mesh built in code).
+std::string mesh_sha256(const std::filesystem::path& file);
+
 }  // namespace stvkc

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "common/sha256.hpp"
+#include "mesh/mesh_io.hpp"
 #include "reduced/coefficients.hpp"
 
 namespace stvkc {
@@ -76,7 +77,7 @@ ReducedModel reduce(const Problem& p, const Basis& basis, const PrecomputeOption
   m.provenance.scene_sha256 = hash_if_present(p.scene.file);
   m.provenance.mesh_file =
       p.scene.mesh_file.lexically_relative(p.scene.file.parent_path()).generic_string();
-  m.provenance.mesh_sha256 = hash_if_present(p.scene.mesh_file);
+  m.provenance.mesh_sha256 = mesh_sha256(p.scene.mesh_file);
   m.provenance.tool_version = STVKC_VERSION;
   return m;
 }
