@@ -7,8 +7,10 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -93,10 +95,11 @@ class HostileFiles : public ::testing::TestWithParam<std::tuple<Reader, HostileC
     if (!HasFailure()) fs::remove_all(dir_);
   }
 
-  // exit status (-1: killed, 124: timed out) and stdout + stderr of `stvkc args`.
-  std::pair<int, std::string> stvkc(const std::string& args) const {
-    const std::string command = fmt::format("cd '{}' && exec timeout 30 '{}' {} 2>&1",
-                                            dir_.string(), kBinary.string(), args);
+  // exit status (-1: killed, 124: timed out) and stdout + stderr of `stvkc args`, run through
+  // `as` (a command prefix such as setpriv) when it is not empty.
+  std::pair<int, std::string> stvkc(const std::string& args, const std::string& as = "") const {
+    const std::string command = fmt::format("cd '{}' && exec timeout 30 {}'{}' {} 2>&1",
+                                            dir_.string(), as, kBinary.string(), args);
     std::string output;
     FILE* pipe = popen(command.c_str(), "r");
     if (!pipe) return {-1, "cannot run " + command};
@@ -125,10 +128,20 @@ TEST_P(HostileFiles, RefusedWithWhatItIs) {
   ASSERT_EQ(made.first, 0) << made.second;
 
   const fs::path target = dir_ / reader.file;
-  if (!testing_fs::make_hostile(target, hostile.kind, slurp(target), reader.limit))
-    GTEST_SKIP() << hostile.label << " cannot be made here (an unreadable file is readable to "
-                 << "root)";
-  const auto [status, output] = stvkc(reader.command);
+  std::string as;
+  if (!testing_fs::make_hostile(target, hostile.kind, slurp(target), reader.limit)) {
+    // Root reads a mode-000 file: the command runs as nobody instead, who cannot (the folder
+    // opened to all, so nobody can write the outputs). The renderer's Python may live where
+    // nobody cannot reach it (a pyenv under /root), so its readers are skipped then.
+    const bool render = std::string_view(reader.label).starts_with("render");
+    if (hostile.kind != Hostile::Unreadable || ::geteuid() != 0 || render ||
+        std::system("command -v setpriv >/dev/null") != 0)
+      GTEST_SKIP() << hostile.label << " cannot be made here (as root, a mode-000 file is "
+                   << "readable, and the renderer may not run as nobody)";
+    fs::permissions(dir_, fs::perms::all);
+    as = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
+  }
+  const auto [status, output] = stvkc(reader.command, as);
   SCOPED_TRACE(
       fmt::format("stvkc {} with {} a {}\n{}", reader.command, reader.file, hostile.label, output));
   EXPECT_EQ(status, 1);
