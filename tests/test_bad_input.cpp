@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "common/sha256.hpp"
+#include "model/model_file.hpp"
 
 namespace stvkc {
 namespace {
@@ -184,7 +185,9 @@ class BadInput : public ::testing::Test {
   }
 
   Json header() const { return Json::parse(slurp(dir_ / "m.json")); }
-  void write_header(const Json& j) const { write("m.json", j.dump(2)); }
+  // Re-sealed (header_sha256 updated), as a deliberate hand edit would be: the checks behind the
+  // digest are reached.
+  void write_header(const Json& j) const { write("m.json", seal_model_header(j.dump(2))); }
   // After a deliberate edit of the payload: the size and checksum the header records follow it.
   void write_payload(const std::string& bytes) const {
     write("m.bin", bytes);
@@ -455,7 +458,7 @@ TEST_F(BadInput, BadBasisFiles) {
   write("s.toml", scene + "orthonormalize = false\n");
   expect_error("precompute s.toml -o m.json", {"u.txt: basis vector 1 is linearly dependent"});
   fs::remove(dir_ / "u.txt");
-  expect_error("precompute s.toml -o m.json", {"u.txt: cannot read the basis file"});
+  expect_error("precompute s.toml -o m.json", {"u.txt: basis file not found"});
 }
 
 // ---- model files -----------------------------------------------------------------------------
@@ -463,9 +466,9 @@ TEST_F(BadInput, BadBasisFiles) {
 TEST_F(BadInput, ModelOfAnotherVersionOrTruncated) {
   write_model();
   const std::string header = slurp(dir_ / "m.json"), payload = slurp(dir_ / "m.bin");
-  write("m.json", replaced(header, "\"format_version\": 1", "\"format_version\": 2"));
-  expect_model_error({"m.json: model format version 2, but this stvkc reads version 1"});
-  expect_error("precompute m.json --size 2 -o cut.json", {"m.json: model format version 2"});
+  write("m.json", replaced(header, "\"format_version\": 2", "\"format_version\": 3"));
+  expect_model_error({"m.json: model format version 3, but this stvkc reads versions 1 and 2"});
+  expect_error("precompute m.json --size 2 -o cut.json", {"m.json: model format version 3"});
   write("m.json", header.substr(0, header.size() / 2));
   expect_model_error({"m.json: not a valid model header (JSON error at byte"});
   write("m.json", header);
@@ -476,9 +479,9 @@ TEST_F(BadInput, ModelOfAnotherVersionOrTruncated) {
   write("m.bin", edited);
   expect_model_error({"m.bin: the payload does not match the SHA-256 in m.json"});
   fs::remove(dir_ / "m.bin");
-  expect_model_error({"m.json: the model payload", "is missing"});
+  expect_model_error({"m.bin: model payload not found", "keep it beside m.json"});
   expect_error("simulate beam.toml --reduced --model none.json -o t.csv",
-               {"none.json: cannot read the model file"});
+               {"none.json: model file not found"});
   write("m.json", header);
   write("m.bin", payload);
   expect_error("precompute m.json --size 9 -o cut.json",
@@ -530,6 +533,38 @@ TEST_F(BadInput, ModelHeaderEditedByHand) {
   expect_model_error({"m.json: not a valid model header"});
 }
 
+// The payload's SHA-256 does not cover the header: two loads' arrays swapped, or any value edited,
+// passed every other check and ran with exit 0. header_sha256 covers the header (version 2);
+// a version 1 file, which has none, is still read, with a warning.
+TEST_F(BadInput, ModelHeaderDigest) {
+  // Two loads of one shape: their arrays swapped is a valid header with the wrong physics.
+  write("beam.toml",
+        beam_scene(kBeam.string(), "[[loads]]\nkind = \"gravity\"\nacceleration = [1.0, 0.0]\n"));
+  expect_ok("precompute beam.toml -o m.json --quiet");
+  Json j = header();
+  ASSERT_EQ(j["loads"].size(), 2u);
+  std::swap(j["loads"][0]["array"], j["loads"][1]["array"]);
+  write("m.json", j.dump(2));
+  expect_model_error({"m.json: the header does not match its header_sha256",
+                      "edited after stvkc precompute wrote it"});
+  j = header();
+  j["integrator"]["dt"] = 2e-3;
+  write("m.json", j.dump(2));
+  expect_model_error({"m.json: the header does not match its header_sha256"});
+  j["header_sha256"] = "ABC";
+  write("m.json", j.dump(2));
+  expect_model_error({"m.json: key 'header_sha256' is 'ABC'"});
+  j = header();
+  j["format_version"] = 1;
+  j.erase("header_sha256");
+  write("m.json", j.dump(2));
+  const Outcome run = stvkc("simulate beam.toml --reduced --model m.json -o t.csv --quiet");
+  EXPECT_TRUE(run.exited && run.status == 0) << run.output;
+  EXPECT_NE(run.output.find("warning: m.json: model format version 1 has no header digest"),
+            std::string::npos)
+      << run.output;
+}
+
 // The payload edited and its checksum updated to match: the arrays are still checked.
 TEST_F(BadInput, ModelPayloadEditedByHand) {
   write_model();
@@ -563,6 +598,150 @@ TEST_F(BadInput, ModelOfAnotherMesh) {
                {"m.json: the model has 63 vertices (126 DOFs), but the mesh grid.ele of "
                 "grid.toml has 6"});
   expect_error("simulate grid.toml --reduced --model m.json -o t.csv", {"m.json: the model"});
+}
+
+// Precompute, then edit the mesh or the scene: the model's basis and tables are of the old ones,
+// so --model refuses it with the command to re-run (it used to run with exit 0 and a tip
+// displacement a third of the --full one).
+TEST_F(BadInput, StaleModelIsRefused) {
+  write("beam.msh", slurp(kBeam));
+  write("beam.toml", beam_scene("beam.msh"));
+  expect_ok("precompute beam.toml -o m.json --quiet");
+  expect_ok("simulate beam.toml --reduced --model m.json -o t.csv --quiet");
+  write("beam.msh", slurp(kBeam) + "\n");
+  expect_error("simulate beam.toml --reduced --model m.json -o t.csv --quiet",
+               {"m.json: precomputed from another version of the mesh", "beam.msh",
+                "re-run `stvkc precompute beam.toml -o m.json`"});
+  write("beam.msh", slurp(kBeam));
+  write("beam.toml", beam_scene("beam.msh") + "# edited\n");
+  expect_error("static beam.toml --reduced --model m.json",
+               {"m.json: precomputed from another version of the scene beam.toml",
+                "re-run `stvkc precompute beam.toml -o m.json`"});
+  // Triangle files: the scene names the .ele, but an edited .node changes the mesh as much.
+  write_grid(dir_ / "grid", 2, 1);
+  write("grid.toml", beam_scene("grid.ele"));
+  expect_ok("precompute grid.toml -o g.json --quiet");
+  expect_ok("static grid.toml --reduced --model g.json --quiet");
+  write("grid.node", replaced(slurp(dir_ / "grid.node"), "5 1 1", "5 1.1 1"));
+  expect_error("static grid.toml --reduced --model g.json",
+               {"g.json: precomputed from another version of the mesh", "grid.ele"});
+}
+
+// Work that cannot finish or cannot fit is refused before it starts, naming the limit and the
+// setting that raises it (steps = 1e9 used to start a 4-hour, 2.5 TB run; newton_iterations =
+// 1000000000 was accepted; precompute --size 300 allocated until it failed).
+TEST_F(BadInput, WorkBeyondTheLimits) {
+  write("s.toml", replaced(beam_scene(), "steps = 5", "steps = 1000000000"));
+  expect_error("simulate s.toml --full -o t.csv",
+               {"s.toml:14: integrator.steps = 1000000000: must be from 0 to 10000000"});
+  write("s.toml", replaced(beam_scene(), "steps = 5", "steps = 5\nnewton_iterations = 1000000000"));
+  expect_error("simulate s.toml --reduced -o t.csv",
+               {"integrator.newton_iterations = 1000000000: must be from 1 to 100"});
+  write("s.toml", replaced(beam_scene(), "steps = 5", "steps = 5\nmax_newton_iterations = 5000"));
+  expect_error("static s.toml --full", {"integrator.max_newton_iterations = 5000"});
+  write("s.toml", beam_scene());
+  expect_error("precompute s.toml -o m.json --size 300",
+               {"s.toml: basis.size = 300: r = 300 needs about 75.0 GB", "STVKC_MAX_MEMORY_BYTES"});
+  // The trajectory of the coarse beam is 6 rows × 127 columns: about 18 kB by the estimate.
+  ::setenv("STVKC_MAX_OUTPUT_BYTES", "10000", 1);
+  expect_error("simulate s.toml --full -o t.csv",
+               {"s.toml: the outputs would be about", "STVKC_MAX_OUTPUT_BYTES"});
+  ::setenv("STVKC_MAX_OUTPUT_BYTES", "100000", 1);
+  expect_ok("simulate s.toml --full -o t.csv --quiet");
+  ::unsetenv("STVKC_MAX_OUTPUT_BYTES");
+  EXPECT_FALSE(fs::exists(dir_ / "m.json"));
+}
+
+// Names that pass the identifier rule but would not compile as stvk::models::<name>: refused by
+// the scene reader and by generate --name, with the reason.
+TEST_F(BadInput, NamesTheGeneratedCodeCannotTake) {
+  for (const char* name : {"std", "Eigen", "errno", "assert", "NULL", "EOF"}) {
+    write("s.toml", replaced(beam_scene(), "name = \"beam\"", fmt::format("name = \"{}\"", name)));
+    expect_error("precompute s.toml -o m.json",
+                 {"s.toml:1: name", "already used by the generated code"});
+  }
+  write_model();
+  expect_error("generate m.json -o out --name errno",
+               {"--name 'errno' is already used by the generated code", "pass another name"});
+  expect_error("generate m.json -o out --name " + std::string(65, 'b'),
+               {"is longer than 64 characters"});
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+// The renderer's failures read like every other command's: `stvkc generate: error: <file>: ...`,
+// exit 1, never a Python traceback or the renderer's own usage (they used to be, for -o onto a
+// file, a payload that is a directory and a directory where an output file goes).
+TEST_F(BadInput, GenerateErrorsInOneStyle) {
+  write_model();
+  write("afile", "x");
+  const auto expect_clean = [&](const std::string& args, const std::string& needle) {
+    const Outcome run = stvkc(args);
+    expect_error(args, {needle});
+    EXPECT_EQ(run.output.find("Traceback"), std::string::npos) << run.output;
+    EXPECT_EQ(run.output.find("usage:"), std::string::npos) << run.output;
+  };
+  expect_clean("generate m.json -o afile", "afile: cannot create the output folder");
+  fs::create_directories(dir_ / "out" / "beam.hpp");
+  expect_clean("generate m.json -o out", "beam.hpp: is a directory where the output file goes");
+  fs::rename(dir_ / "m.bin", dir_ / "m.bin.real");
+  fs::create_directory(dir_ / "m.bin");
+  expect_clean("generate m.json -o out2", "m.bin: is a directory, not a model payload");
+}
+
+// Messages that say the real cause, and warnings (stderr, exit 0) for legal input that is surely
+// not what was meant.
+TEST_F(BadInput, MessagesWithTheRealCause) {
+  write_grid(dir_ / "grid", 2, 1);
+  write("s.toml",
+        replaced(beam_scene("grid.ele"), "linear_modes = 3\nsize = 4\n", "file = \"u.txt\"\n"));
+  // 12 rows (all DOFs) of 2 columns; rows 0, 1, 6, 7 are the clamped vertices 0 and 3.
+  const auto basis = [](double scale, bool zero_second) {
+    std::string rows;
+    for (int d = 0; d < 12; ++d) {
+      const bool fixed = d == 0 || d == 1 || d == 6 || d == 7;
+      rows += fixed ? std::string("0 0\n")
+                    : fmt::format("{} {}\n", scale * d, zero_second ? 0.0 : scale * (d % 3 + 1));
+    }
+    return rows;
+  };
+  write("u.txt", basis(1.0, true));
+  expect_error("precompute s.toml -o m.json",
+               {"u.txt: basis vector 1 is all zero; remove it or lower the basis size"});
+  // Valid, only scaled: not "rank-deficient" (its mass norm overflowed to inf).
+  write("u.txt", basis(1e300, false));
+  expect_ok("precompute s.toml -o m.json --quiet");
+  // A UTF-8 byte-order mark is an encoding marker, not a first character of the first token.
+  write("u.txt", "\xEF\xBB\xBF" + basis(1.0, false));
+  write("s.toml", "\xEF\xBB\xBF" + slurp(dir_ / "s.toml"));
+  expect_ok("precompute s.toml -o m.json --quiet");
+  write("grid.msh", std::string("\xEF\xBB\xBF") + kGrid22);
+  write("g.toml", beam_scene("grid.msh"));
+  expect_ok("modes g.toml -n 2");
+
+  // A point load on the clamped vertex 0 only: exit 0 and u = 0, now with a warning.
+  write("p.toml", beam_scene(kBeam.string(),
+                             "[[loads]]\nkind = \"point\"\nvertices = [0]\nforce = [0.0, -5.0]\n"));
+  Outcome run = stvkc("static p.toml --full --quiet -o u.csv");
+  EXPECT_TRUE(run.exited && run.status == 0) << run.output;
+  EXPECT_NE(run.output.find("stvkc: warning: p.toml:20: loads[1]"), std::string::npos)
+      << run.output;
+  EXPECT_NE(run.output.find("acts on fixed vertices only"), std::string::npos) << run.output;
+  // Central differences at 100 times the coarse beam's explicit limit.
+  write("e.toml", replaced(beam_scene(), "steps = 5", "steps = 5\nbeta = 0.0\ndt = 0.5"));
+  run = stvkc("simulate e.toml --reduced --quiet -o t.csv");
+  EXPECT_TRUE(run.exited) << run.output;
+  EXPECT_NE(run.output.find("times the explicit limit 2/omega_max"), std::string::npos)
+      << run.output;
+  // A report size given twice is compared once; the warning and the -o check both come before
+  // any work (here -o names a file, so the report stops there, in milliseconds).
+  write("afile", "x");
+  run = stvkc("report e.toml --sizes 3,3 --quiet -o afile");
+  EXPECT_NE(run.output.find("stvkc: warning: report --sizes lists 3 more than once"),
+            std::string::npos)
+      << run.output;
+  EXPECT_NE(run.output.find("stvkc report: error: afile: cannot create the report folder"),
+            std::string::npos)
+      << run.output;
 }
 
 // ---- the command line itself -----------------------------------------------------------------

@@ -278,7 +278,7 @@ TEST(SceneRead, FolderIsNotAScene) {
     read_scene(folder);
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_TRUE(contains(e.what(), "not a file"));
+    EXPECT_TRUE(contains(e.what(), "is a directory, not a scene file"));
   }
 }
 
@@ -436,6 +436,14 @@ std::vector<BadScene> bad_scenes() {
        "C++ identifier"},
       {"name_keyword", edit("name = \"beam\"", "name = \"class\""), 1, "name", "C++ keyword"},
       {"name_reserved", edit("name = \"beam\"", "name = \"my__beam\""), 1, "name", "reserved"},
+      // Not keywords, but the generated stvk::models::<name> would not compile (a namespace
+      // hiding ::std, or a macro expanding inside `namespace errno {`).
+      {"name_std", edit("name = \"beam\"", "name = \"std\""), 1, "name = \"std\"",
+       "already used by the generated code"},
+      {"name_errno", edit("name = \"beam\"", "name = \"errno\""), 1, "name", "a macro"},
+      {"name_linux", edit("name = \"beam\"", "name = \"linux\""), 1, "name", "already used"},
+      {"name_too_long", edit("name = \"beam\"", "name = \"" + std::string(65, 'b') + "\""), 1,
+       "name", "longer than 64 characters"},
       {"youngs_modulus_negative", edit("youngs_modulus = 1.0e6", "youngs_modulus = -1"), 5,
        "material.youngs_modulus = -1", "must be > 0"},
       {"youngs_modulus_zero", edit("youngs_modulus = 1.0e6", "youngs_modulus = 0.0"), 5,
@@ -454,16 +462,17 @@ std::vector<BadScene> bad_scenes() {
       {"plane_unknown", with("plane = \"shell\"\n"), 8, "material.plane = \"shell\"",
        "expected one of: stress, strain"},
       {"dt_zero", with("[integrator]\ndt = 0.0\n"), 9, "integrator.dt", "must be > 0"},
-      {"steps_negative", with("[integrator]\nsteps = -1\n"), 9, "integrator.steps", "must be >= 0"},
+      {"steps_negative", with("[integrator]\nsteps = -1\n"), 9, "integrator.steps",
+       "must be from 0 to 10000000"},
       {"beta_negative", with("[integrator]\nbeta = -0.1\n"), 9, "integrator.beta",
        "must be in [0, 0.5]"},
       {"gamma_zero", with("[integrator]\ngamma = 0\n"), 9, "integrator.gamma", "must be > 0"},
       {"newton_iterations_zero", with("[integrator]\nnewton_iterations = 0\n"), 9,
-       "integrator.newton_iterations", "must be >= 1"},
+       "integrator.newton_iterations", "must be from 1 to 100"},
       {"tolerance_zero", with("[integrator]\ntolerance = 0.0\n"), 9, "integrator.tolerance",
        "must be > 0"},
       {"max_newton_iterations_zero", with("[integrator]\nmax_newton_iterations = 0\n"), 9,
-       "integrator.max_newton_iterations", "must be >= 1"},
+       "integrator.max_newton_iterations", "must be from 1 to 1000"},
       {"mass_damping_negative", with("[damping]\nmass = -0.1\n"), 9, "damping.mass",
        "must be >= 0"},
       {"stiffness_damping_negative", with("[damping]\nstiffness = -1e-3\n"), 9, "damping.stiffness",

@@ -12,15 +12,19 @@
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string_view>
 #include <type_traits>
 #include <utility>
 
+#include "common/atomic_file.hpp"
 #include "common/cxx_name.hpp"
 #include "common/error.hpp"
+#include "common/input_file.hpp"
 #include "common/pairs.hpp"
 #include "common/sha256.hpp"
+#include "common/work_limits.hpp"
 #include "scene/scene.hpp"
 
 namespace stvkc {
@@ -33,6 +37,16 @@ using Json = nlohmann::ordered_json;
 namespace {
 
 constexpr size_t kAlign = 64;
+const std::string kUnsealed(64, '0');
+
+// Where the quoted header_sha256 value `value` is in `text`, if it is there exactly once.
+std::optional<size_t> digest_position(const std::string& text, const std::string& value) {
+  const std::string quoted = '"' + value + '"';
+  const size_t at = text.find(quoted);
+  if (at == std::string::npos || text.find(quoted, at + 1) != std::string::npos)
+    return std::nullopt;
+  return at + 1;
+}
 
 class PayloadWriter {
  public:
@@ -140,18 +154,22 @@ void write_model(const ReducedModel& m, const std::filesystem::path& header) {
                   {"bytes", w.bytes().size()},
                   {"sha256", sha256_hex(w.bytes())},
                   {"arrays", arrays}};
+  j["header_sha256"] = kUnsealed;
 
   if (header.has_parent_path()) {
     std::error_code ec;
     std::filesystem::create_directories(header.parent_path(), ec);
     if (ec) fail("{}: cannot create the folder: {}", header.parent_path().string(), ec.message());
   }
-  std::ofstream bin(payload, std::ios::binary | std::ios::trunc);
-  bin.write(w.bytes().data(), static_cast<std::streamsize>(w.bytes().size()));
-  if (!bin) fail("{}: cannot write the model payload", payload.string());
-  std::ofstream out(header, std::ios::trunc);
-  out << j.dump(2) << '\n';
-  if (!out) fail("{}: cannot write the model header", header.string());
+  // Both written in full before either is renamed into place, the payload first: a failure
+  // leaves the earlier model whole, and a reader never meets a new header with an old payload.
+  AtomicFile bin(payload, "model payload"), out(header, "model header");
+  bin.write(w.bytes());
+  out.write(seal_model_header(j.dump(2) + '\n'));
+  bin.close();
+  out.close();
+  bin.commit();
+  out.commit();
 }
 
 namespace {
@@ -162,8 +180,13 @@ namespace {
 class ModelReader {
  public:
   explicit ModelReader(const std::filesystem::path& header) : file_(header.string()) {
-    std::ifstream in(header);
-    if (!in) fail("{}: cannot read the model file", file_);
+    InputFile in;
+    in.path = header;
+    in.display = file_;
+    in.what = "model file";
+    in.fix = "run stvkc precompute SCENE -o NAME.json first";
+    in.limit = kMaxModelHeaderBytes;
+    const std::string text = read_input_file(in);
     try {
       // A container that starts at parser depth d nests d + 1 deep (the root object is 1).
       const Json::parser_callback_t depth_limit = [this](int depth, Json::parse_event_t event,
@@ -175,7 +198,7 @@ class ModelReader {
                kMaxHeaderDepth);
         return true;
       };
-      j_ = Json::parse(in, depth_limit);
+      j_ = Json::parse(text, depth_limit);
     } catch (const nlohmann::json::parse_error& e) {
       fail("{}: not a valid model header (JSON error at byte {}); re-run stvkc precompute", file_,
            e.byte);
@@ -185,11 +208,39 @@ class ModelReader {
     if (!j_.is_object() || !j_.contains("format") || j_["format"] != "stvkc-model")
       fail("{}: not an stvkc model file (no \"format\": \"stvkc-model\")", file_);
     const int version = get<int>(j_, "format_version");
-    if (version != kModelFormatVersion)
+    if (version != kModelFormatVersion && version != 1)
       fail(
-          "{}: model format version {}, but this stvkc reads version {}; re-run stvkc precompute "
-          "with this version",
+          "{}: model format version {}, but this stvkc reads versions 1 and {}; re-run stvkc "
+          "precompute with this version",
           file_, version, kModelFormatVersion);
+    if (version == 1)
+      fmt::print(stderr,
+                 "stvkc: warning: {}: model format version 1 has no header digest, so edits to "
+                 "its header go unnoticed; re-run stvkc precompute to write version {}\n",
+                 file_, kModelFormatVersion);
+    else
+      check_header_digest(text);
+  }
+
+  // The payload's SHA-256 does not cover the header: swapping two arrays' offsets, or a load's
+  // array, passed every check and ran with a wrong answer. header_sha256 covers the header text.
+  void check_header_digest(const std::string& text) const {
+    const auto value = get<std::string>(j_, "header_sha256");
+    const bool hex =
+        value.size() == 64 && value.find_first_not_of("0123456789abcdef") == std::string::npos;
+    const auto at = hex ? digest_position(text, value) : std::nullopt;
+    if (!at)
+      fail(
+          "{}: key 'header_sha256' is '{}', expected the 64 lowercase hex digits written by "
+          "stvkc precompute; re-run it",
+          file_, value);
+    std::string unsealed = text;
+    unsealed.replace(*at, 64, kUnsealed);
+    if (sha256_hex(unsealed) != value)
+      fail(
+          "{}: the header does not match its header_sha256; it was edited after stvkc "
+          "precompute wrote it: re-run stvkc precompute",
+          file_);
   }
 
   const Json& root() const { return j_; }
@@ -287,12 +338,21 @@ class ModelReader {
     const auto sha = get<std::string>(payload, "sha256");
     arrays_ = &object(payload, "arrays");
     const std::filesystem::path bin = header.parent_path() / name;
-    std::ifstream b(bin, std::ios::binary);
-    if (!b)
-      fail("{}: the model payload {} is missing; keep it beside the header", file_, bin.string());
-    std::stringstream ss;
-    ss << b.rdbuf();
-    bytes_ = ss.str();
+    InputFile in;
+    in.path = bin;
+    in.display = bin.string();
+    in.what = "model payload";
+    in.fix = fmt::format("keep it beside {} (payload.file names it)", file_);
+    in.limit = kMaxModelPayloadBytes;
+    // Before reading: a payload far larger than the header says is refused without loading it.
+    std::error_code ec;
+    if (const auto size = std::filesystem::file_size(bin, ec);
+        !ec && size != expected && size <= input_limit(in.limit))
+      fail(
+          "{}: the payload has {} bytes but the header says {}; the file is truncated or was "
+          "replaced: re-run stvkc precompute",
+          bin.string(), size, expected);
+    bytes_ = read_input_file(in);
     if (bytes_.size() != expected)
       fail(
           "{}: the payload has {} bytes but the header says {}; the file is truncated or was "
@@ -423,6 +483,21 @@ class ModelReader {
   std::map<std::string, Layout> layout_;
 };
 
+}  // namespace
+
+std::string seal_model_header(std::string text) {
+  Json j = Json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object() || !j.contains("header_sha256") || !j["header_sha256"].is_string())
+    return text;
+  const auto at = digest_position(text, j["header_sha256"].get<std::string>());
+  if (!at || j["header_sha256"].get<std::string>().size() != 64) return text;
+  text.replace(*at, 64, kUnsealed);
+  text.replace(*at, 64, sha256_hex(text));
+  return text;
+}
+
+namespace {
+
 // choice() admitted only the names of the one load-kind table (scene/scene.hpp).
 Load::Kind parse_kind(const std::string& kind) { return *load_kind_from_name(kind); }
 
@@ -435,20 +510,8 @@ ReducedModel read_model(const std::filesystem::path& header) {
   constexpr int kMaxInt = std::numeric_limits<int>::max();
   ReducedModel m;
   m.name = rd.get<std::string>(j, "name");
-  switch (check_cxx_name(m.name)) {
-    case NameProblem::None:
-      break;
-    case NameProblem::NotIdentifier:
-      fail("{}: name '{}' is not a C++ identifier (letters, digits and _); rename the scene", file,
-           m.name);
-    case NameProblem::Keyword:
-      fail("{}: name '{}' is a C++ keyword; rename the scene", file, m.name);
-    case NameProblem::Reserved:
-      fail(
-          "{}: name '{}' is reserved in C++ (contains __ or starts with _ and a capital); rename "
-          "the scene",
-          file, m.name);
-  }
+  if (const NameProblem problem = check_cxx_name(m.name); problem != NameProblem::None)
+    fail("{}: name '{}' {}; rename the scene", file, m.name, name_problem_text(problem));
   m.dim = rd.get_in<int>(j, "dim", 2, 3);
   m.r = rd.get_in<int>(j, "r", 1, kMaxReducedSize);
   const int r = m.r, P = m.num_pairs();
@@ -461,12 +524,12 @@ ReducedModel read_model(const std::filesystem::path& header) {
   const Json& in = rd.object(j, "integrator");
   m.integrator.dt = rd.number(
       in, "dt", [](double v) { return v > 0; }, " > 0");
-  m.integrator.steps = rd.get_in<int>(in, "steps", 0, kMaxInt);
+  m.integrator.steps = rd.get_in<int>(in, "steps", 0, kMaxSteps);
   m.integrator.beta = rd.number(
       in, "beta", [](double v) { return v >= 0 && v <= 0.5; }, " in [0, 0.5]");
   m.integrator.gamma = rd.number(
       in, "gamma", [](double v) { return v > 0; }, " > 0");
-  m.integrator.newton_iterations = rd.get_in<int>(in, "newton_iterations", 1, kMaxInt);
+  m.integrator.newton_iterations = rd.get_in<int>(in, "newton_iterations", 1, kMaxNewtonIterations);
   const Json& cg = rd.object(j, "codegen");
   m.codegen.scalar = rd.choice(cg, "scalar", {"double", "float"});
   m.codegen.form = rd.choice(cg, "form", {"auto", "unrolled", "table"});

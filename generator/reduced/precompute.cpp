@@ -1,9 +1,13 @@
 #include "reduced/precompute.hpp"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <filesystem>
 
 #include "common/sha256.hpp"
+#include "mesh/mesh_io.hpp"
+#include "reduced/coefficients.hpp"
 
 namespace stvkc {
 
@@ -37,6 +41,8 @@ ReducedModel reduce(const Problem& p, const Basis& basis, const PrecomputeOption
   m.U = fem.dofs().expand_rows(basis.U);
   m.r = static_cast<int>(m.U.cols());
   const auto t0 = std::chrono::steady_clock::now();
+  check_coefficient_memory(m.r, fem.dofs().num_dofs(),
+                           fmt::format("{}: a basis of {} vectors", p.scene.file.string(), m.r));
   CoefficientOptions co;
   co.progress = options.progress;
   co.threads = options.threads;
@@ -71,7 +77,7 @@ ReducedModel reduce(const Problem& p, const Basis& basis, const PrecomputeOption
   m.provenance.scene_sha256 = hash_if_present(p.scene.file);
   m.provenance.mesh_file =
       p.scene.mesh_file.lexically_relative(p.scene.file.parent_path()).generic_string();
-  m.provenance.mesh_sha256 = hash_if_present(p.scene.mesh_file);
+  m.provenance.mesh_sha256 = mesh_sha256(p.scene.mesh_file);
   m.provenance.tool_version = STVKC_VERSION;
   return m;
 }
@@ -79,6 +85,11 @@ ReducedModel reduce(const Problem& p, const Basis& basis, const PrecomputeOption
 ReducedModel precompute(const Problem& p, const PrecomputeOptions& options,
                         PrecomputeTimings* timings) {
   const auto t0 = std::chrono::steady_clock::now();
+  // Before the basis: an r whose tables cannot fit is refused before minutes of eigensolves.
+  if (!p.scene.basis.file)
+    check_coefficient_memory(
+        p.scene.basis.size, p.fem->dofs().num_dofs(),
+        fmt::format("{}: basis.size = {}", p.scene.file.string(), p.scene.basis.size));
   BasisOptions bo;
   bo.progress = options.progress;
   const Basis basis = build_basis(p, bo);

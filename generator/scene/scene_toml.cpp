@@ -20,6 +20,8 @@
 
 #include "common/cxx_name.hpp"
 #include "common/error.hpp"
+#include "common/input_file.hpp"
+#include "common/work_limits.hpp"
 #include "scene/toml_text_check.hpp"
 
 namespace stvkc {
@@ -337,6 +339,7 @@ std::string Reader::read_name(const toml::table& root) const {
   check(name, problem != NameProblem::Keyword, "is a C++ keyword; choose another name");
   check(name, problem != NameProblem::Reserved,
         "is reserved in C++ (contains __ or starts with _ and a capital); choose another name");
+  check(name, problem == NameProblem::None, "{}; choose another name", name_problem_text(problem));
   return name.value;
 }
 
@@ -529,7 +532,8 @@ Integrator Reader::read_integrator(const toml::table& root) const {
     in.dt = dt->value;
   }
   if (auto steps = integer(*t, p, "steps")) {
-    check(*steps, steps->value >= 0, "must be >= 0");
+    check(*steps, steps->value >= 0 && steps->value <= kMaxSteps, "must be from 0 to {}",
+          kMaxSteps);
     in.steps = steps->value;
   }
   if (auto beta = number(*t, p, "beta")) {
@@ -545,7 +549,8 @@ Integrator Reader::read_integrator(const toml::table& root) const {
     in.gamma = gamma->value;
   }
   if (auto n = integer(*t, p, "newton_iterations")) {
-    check(*n, n->value >= 1, "must be >= 1 (1 is one linearization per step)");
+    check(*n, n->value >= 1 && n->value <= kMaxNewtonIterations,
+          "must be from 1 to {} (1 is one linearization per step)", kMaxNewtonIterations);
     in.newton_iterations = n->value;
   }
   if (auto tolerance = number(*t, p, "tolerance")) {
@@ -553,7 +558,8 @@ Integrator Reader::read_integrator(const toml::table& root) const {
     in.tolerance = tolerance->value;
   }
   if (auto n = integer(*t, p, "max_newton_iterations")) {
-    check(*n, n->value >= 1, "must be >= 1");
+    check(*n, n->value >= 1 && n->value <= kMaxFullNewtonIterations, "must be from 1 to {}",
+          kMaxFullNewtonIterations);
     in.max_newton_iterations = n->value;
   }
   return in;
@@ -671,18 +677,15 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file_for_m
 
 Scene read_scene(const std::filesystem::path& file) {
   std::error_code ec;
-  if (std::filesystem::exists(file, ec) && !std::filesystem::is_regular_file(file, ec)) {
-    fail("{}: not a file; pass the path of a scene.toml", file.string());
-  }
-  if (!std::filesystem::is_regular_file(file, ec)) {
-    fail("{}: scene file not found (looked for {}); pass the path of a scene.toml", file.string(),
-         std::filesystem::absolute(file, ec).string());
-  }
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in) fail("{}: cannot read the scene file", file.string());
-  return parse_scene(text.str(), file);
+  InputFile in;
+  in.path = file;
+  in.display = file.string();
+  in.what = "scene file";
+  in.fix = "pass the path of a scene.toml";
+  in.limit = kMaxSceneBytes;
+  in.text = true;
+  in.looked_at = fmt::format("(looked for {})", std::filesystem::absolute(file, ec).string());
+  return parse_scene(read_input_file(in), file);
 }
 
 }  // namespace stvkc

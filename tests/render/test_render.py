@@ -94,11 +94,21 @@ class Fixture(unittest.TestCase):
 
 class ModelFileChecks(Fixture):
     def edit_header(self, path, fn):
+        """A deliberate hand edit: header_sha256 is re-sealed, so the checks behind it run."""
         with open(path) as f:
             h = json.load(f)
         fn(h)
-        with open(path, "w") as f:
+        with open(path, "wb") as f:
+            f.write(model_file.seal_header(json.dumps(h, indent=2).encode()))
+
+    def test_edit_without_resealing_is_refused(self):
+        p = self.make()
+        with open(p) as f:
+            h = json.load(f)
+        h["integrator"]["dt"] *= 2
+        with open(p, "w") as f:
             json.dump(h, f, indent=2)
+        self.assertRefused(p, "does not match its header_sha256")
 
     def assertRefused(self, path, *words):
         with self.assertRaises(model_file.ModelFileError) as e:
@@ -115,8 +125,8 @@ class ModelFileChecks(Fixture):
 
     def test_other_format_version(self):
         p = self.make()
-        self.edit_header(p, lambda h: h.update(format_version=2))
-        self.assertRefused(p, "format_version 2", "reads format_version 1")
+        self.edit_header(p, lambda h: h.update(format_version=3))
+        self.assertRefused(p, "format_version 3", "reads format_version 1 and 2")
 
     def test_edited_payload(self):
         p = self.make()
@@ -158,6 +168,45 @@ class ModelFileChecks(Fixture):
         self.assertIn("payload", err.getvalue())
 
 
+    def test_one_error_style_without_usage_or_traceback(self):
+        """As `stvkc generate` runs it: every failure starts with the program's name, a bad
+        --name is a message (not argparse's usage block), and an unexpected exception is an
+        internal error with exit 3, not a traceback."""
+        p = self.make()
+        out = os.path.join(self.tmp, "out")
+        for args, rc, needle in (
+                (["--name", "std"], 1, "stvkc generate: error: --name 'std' is already used"),
+                (["--name", "a-b"], 1, "stvkc generate: error: --name 'a-b' is not a C++"),
+                (["--form", "fast"], 2, "stvkc generate: error: argument --form")):
+            err = io.StringIO()
+            with redirect_stderr(err):
+                with self.assertRaises(SystemExit) if rc == 2 else _nothing() as exit_:
+                    self.assertEqual(cli.main([p, "-o", out, "--program", "stvkc generate"]
+                                              + args), rc)
+            if rc == 2:
+                self.assertEqual(exit_.exception.code, 2)
+            self.assertIn(needle, err.getvalue())
+            self.assertNotIn("usage:", err.getvalue())
+        real_render = cli.render
+        cli.render = lambda *a, **k: 1 / 0
+        try:
+            err = io.StringIO()
+            with redirect_stderr(err):
+                self.assertEqual(cli.main([p, "-o", out, "--program", "stvkc generate"]), 3)
+        finally:
+            cli.render = real_render
+        self.assertIn("stvkc generate: internal error: ZeroDivisionError", err.getvalue())
+        self.assertNotIn("Traceback", err.getvalue())
+
+
+class _nothing:
+    def __enter__(self):
+        return None
+
+    def __exit__(self, *exc):
+        return False
+
+
 class Rendering(Fixture):
     def test_deterministic_and_no_absolute_paths(self):
         p = self.make("--loads", "2", "--embed-mesh", "--mass-nonidentity")
@@ -185,6 +234,31 @@ class Rendering(Fixture):
             outs.append(files)
         self.assertEqual(outs[0], outs[1])
         self.assertEqual(sorted(outs[0]), ["synthetic.cpp", "synthetic.hpp", "synthetic_model.hpp"])
+
+    def test_failed_write_leaves_earlier_outputs_and_no_temporaries(self):
+        """A render that cannot write one of its files (here a folder is where synthetic.hpp
+        goes) writes none of them: the earlier outputs stay byte for byte, no temporary is left,
+        and the message names the file instead of a traceback."""
+        p = self.make("--loads", "2")
+        out = os.path.join(self.tmp, "out")
+        with redirect_stderr(io.StringIO()):
+            self.assertEqual(cli.main([p, "-o", out, "--form", "table"]), 0)
+        before = {f: open(os.path.join(out, f), "rb").read() for f in os.listdir(out)}
+        os.remove(os.path.join(out, "synthetic.hpp"))
+        os.mkdir(os.path.join(out, "synthetic.hpp"))
+        err = io.StringIO()
+        with redirect_stderr(err):
+            self.assertEqual(cli.main([p, "-o", out, "--form", "unrolled"]), 1)
+        self.assertIn("synthetic.hpp: is a directory where the output file goes", err.getvalue())
+        self.assertNotIn("Traceback", err.getvalue())
+        self.assertEqual(sorted(os.listdir(out)), sorted(before))
+        for f in ("synthetic.cpp", "synthetic_model.hpp"):
+            self.assertEqual(open(os.path.join(out, f), "rb").read(), before[f])
+        # -o naming an existing file: a message, not a traceback.
+        err = io.StringIO()
+        with redirect_stderr(err):
+            self.assertEqual(cli.main([p, "-o", p, "--form", "table"]), 1)
+        self.assertIn("cannot create the output folder", err.getvalue())
 
     def test_auto_form_threshold(self):
         small = model_file.load(self.make("--r", str(forms.AUTO_UNROLLED_MAX_R), name="small"))
@@ -310,6 +384,10 @@ class Package(unittest.TestCase):
         # The keyword list and the scene defaults come from the files the C++ side includes.
         self.assertIn("final", model_file.CXX_KEYWORDS)  # once only in the scene reader's list
         self.assertFalse(model_file.is_identifier("co_await"))
+        for taken in ("std", "stvk", "Eigen", "errno", "assert", "NULL", "EOF", "linux"):
+            self.assertIn("already used", model_file.name_problem(taken))
+        self.assertIsNone(model_file.name_problem("b" * 64))
+        self.assertIn("longer than 64", model_file.name_problem("b" * 65))
         self.assertEqual(cli.SCENE_DEFAULTS["basis.size"], 20)
         self.assertEqual(set(cli.SCENE_DEFAULTS), {"basis.size", "codegen.scalar", "codegen.form",
                                                    "codegen.embed_mesh"})

@@ -10,13 +10,15 @@ Form and scalar default to the model's codegen settings. The output depends only
 file, the options and the templates: same input, same bytes.
 """
 import argparse
+import fcntl
 import json
 import os
 import re
 import sys
+import tempfile
 import tomllib
 
-from . import context, data_files, emit, forms, literals, model_file
+from . import context, data_files, emit, forms, input_file, literals, model_file
 
 
 def default_templates_dir():
@@ -62,18 +64,55 @@ def render(model, form="auto", scalar="double", name=None, templates_dir=None):
     return files, ctx
 
 
+class OutputError(Exception):
+    """An output folder or file that cannot be written; the message names it."""
+
+
 def write_outputs(files, out_dir, name):
-    os.makedirs(out_dir, exist_ok=True)
-    for fname in sorted(files):
-        path = os.path.join(out_dir, fname)
-        tmp = path + ".tmp"
-        with open(tmp, "w", encoding="utf-8", newline="\n") as f:
-            f.write(files[fname])
-        os.replace(tmp, path)
-    # A .cpp left from an earlier render in another form would be compiled stale: remove it.
-    for stale in (name + ".cpp", name + ".hpp", name + "_model.hpp"):
-        if stale not in files and os.path.exists(os.path.join(out_dir, stale)):
-            os.remove(os.path.join(out_dir, stale))
+    """Every file to a uniquely named temporary in out_dir first, then all renamed into place
+    under a lock on the folder: a failure leaves the earlier files untouched, and two renders
+    into one folder never leave a mix of both (the second one's files win, all of them)."""
+    try:
+        os.makedirs(out_dir, exist_ok=True)
+    except OSError as e:
+        raise OutputError(f"{out_dir}: cannot create the output folder ({e.strerror}); pass -o "
+                          f"a folder you can write") from None
+    if not os.path.isdir(out_dir):
+        raise OutputError(f"{out_dir}: is a file, not a folder; pass -o a folder")
+    mask = os.umask(0)
+    os.umask(mask)
+    temps = {}
+    try:
+        for fname in sorted(files):
+            path = os.path.join(out_dir, fname)
+            if os.path.isdir(path):
+                raise OutputError(f"{path}: is a directory where the output file goes; remove "
+                                  f"it or pass another -o")
+            fd, tmp = tempfile.mkstemp(prefix=f".{fname}.", suffix=".tmp", dir=out_dir)
+            temps[fname] = tmp
+            with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
+                f.write(files[fname])
+            os.chmod(tmp, 0o666 & ~mask)
+        lock = os.open(out_dir, os.O_RDONLY)
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX)
+            for fname in sorted(files):
+                os.replace(temps.pop(fname), os.path.join(out_dir, fname))
+            # A .cpp left from an earlier render in another form would be compiled stale.
+            for stale in (name + ".cpp", name + ".hpp", name + "_model.hpp"):
+                if stale not in files and os.path.exists(os.path.join(out_dir, stale)):
+                    os.remove(os.path.join(out_dir, stale))
+        finally:
+            os.close(lock)
+    except OSError as e:
+        raise OutputError(f"{e.filename or out_dir}: cannot write the generated source "
+                          f"({e.strerror}); pass -o a folder you can write") from None
+    finally:
+        for tmp in temps.values():
+            try:
+                os.remove(tmp)
+            except OSError:
+                pass
 
 
 def plan(path, form_requested, size=None):
@@ -83,10 +122,12 @@ def plan(path, form_requested, size=None):
     if path.endswith(".json"):
         return _plan_model(path, form_requested, size)
     try:
-        with open(path, "rb") as f:
-            scene = tomllib.load(f)
-    except FileNotFoundError:
-        raise model_file.ModelFileError(f"{path}: no such scene file") from None
+        scene = tomllib.loads(input_file.read(path, "scene file", "pass the path of a scene.toml",
+                                              input_file.MAX_SCENE_BYTES).decode("utf-8-sig"))
+    except input_file.InputFileError as e:
+        raise model_file.ModelFileError(str(e)) from None
+    except UnicodeDecodeError as e:
+        raise model_file.ModelFileError(f"{path}: not UTF-8 at byte {e.start}") from None
     except tomllib.TOMLDecodeError as e:
         raise model_file.ModelFileError(f"{path}: not valid TOML ({e})") from None
     folder = os.path.dirname(os.path.abspath(path))
@@ -125,11 +166,13 @@ def plan(path, form_requested, size=None):
 def _plan_model(path, form_requested, size):
     """The plan of an existing model file (header only; the payload is checked when rendering)."""
     try:
-        with open(path, encoding="utf-8") as f:
-            h = json.load(f)
+        h = json.loads(input_file.read(path, "model file", "run `stvkc precompute` first",
+                                       input_file.MAX_MODEL_HEADER_BYTES).decode("utf-8-sig"))
         name, r, codegen = h["name"], h["r"], h["codegen"]
         payload = os.path.join(os.path.dirname(path), h["payload"]["file"])
-    except (OSError, ValueError, KeyError, TypeError) as e:
+    except input_file.InputFileError as e:
+        raise model_file.ModelFileError(str(e)) from None
+    except (OSError, ValueError, KeyError, TypeError, RecursionError) as e:
         raise model_file.ModelFileError(f"{path}: not a readable model header ({e})") from None
     r = min(size, r) if size else r
     form, _ = forms.choose_form(form_requested or codegen["form"], r)
@@ -138,8 +181,45 @@ def _plan_model(path, form_requested, size):
             "outputs": forms.output_files(name, form, bool(codegen["embed_mesh"]))}
 
 
+class _Parser(argparse.ArgumentParser):
+    """Usage errors in the one error style: `PROG: error: ...` and exit 2, without argparse's
+    usage block (stvkc generate runs this with --program "stvkc generate")."""
+
+    program = "stvkc_render"
+
+    def error(self, message):
+        print(f"{self.program}: error: {message}; see --help for the options", file=sys.stderr)
+        sys.exit(2)
+
+
+def _program(argv):
+    """The name messages start with: --program's value, else stvkc_render."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if "--program" in argv[:-1]:
+        return argv[argv.index("--program") + 1]
+    return "stvkc_render"
+
+
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="stvkc_render", description=__doc__.splitlines()[0])
+    """Every failure is one line, `PROG: error: ...` naming the file and what to do (exit 1;
+    2 for usage); anything else that escapes is a bug, reported as an internal error (exit 3)
+    instead of a traceback."""
+    program = _program(argv)
+    try:
+        return _main(argv, program)
+    except (RecursionError, MemoryError) as e:
+        print(f"{program}: error: the input is too large or too deeply nested to render "
+              f"({type(e).__name__}); check the model file", file=sys.stderr)
+        return 1
+    except Exception as e:  # noqa: BLE001 - the one place a bug becomes a message
+        print(f"{program}: internal error: {type(e).__name__}: {e}; please report it with the "
+              f"model file", file=sys.stderr)
+        return 3
+
+
+def _main(argv, program):
+    _Parser.program = program
+    ap = _Parser(prog=program, description=__doc__.splitlines()[0])
     ap.add_argument("model", nargs="?", help="the model header NAME.json (NAME.bin beside it)")
     ap.add_argument("-o", "--output", help="the folder to write NAME.hpp (and NAME.cpp) into")
     ap.add_argument("--form", choices=["auto", "unrolled", "table"],
@@ -158,6 +238,7 @@ def main(argv=None):
                     help="fail unless the form resolves to this one (a build system that planned "
                          "its output files with --plan passes the planned form)")
     ap.add_argument("--quiet", action="store_true", help="no summary on stderr")
+    ap.add_argument("--program", default="stvkc_render", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     try:
         if args.plan:
@@ -174,28 +255,36 @@ def main(argv=None):
         if not args.model or not args.output:
             ap.error("need MODEL.json and -o DIR")
         if args.name is not None and not model_file.is_identifier(args.name):
-            ap.error(f"--name '{args.name}' is not a usable C++ identifier")
+            raise model_file.ModelFileError(f"--name '{args.name}' "
+                                            f"{model_file.name_problem(args.name)}; pass another "
+                                            f"name")
         model = model_file.load(args.model)
+        for warning in model.warnings:
+            print(f"{program}: warning: {warning}", file=sys.stderr)
         files, ctx = render(model, args.form or model.form, args.scalar or model.scalar,
                             args.name, args.templates)
-    except model_file.ModelFileError as e:
-        print(f"stvkc_render: error: {e}", file=sys.stderr)
+    except (model_file.ModelFileError, input_file.InputFileError) as e:
+        print(f"{program}: error: {e}", file=sys.stderr)
         return 1
     except literals.LiteralError as e:
-        print(f"stvkc_render: error: {args.model}: {e}", file=sys.stderr)
+        print(f"{program}: error: {args.model}: {e}", file=sys.stderr)
         return 1
     if args.expect_form and ctx["form"] != args.expect_form:
-        print(f"stvkc_render: error: {args.model}: the form resolves to {ctx['form']} (r = "
+        print(f"{program}: error: {args.model}: the form resolves to {ctx['form']} (r = "
               f"{model.r}), but the build planned {args.expect_form} at configure time; re-run "
               f"cmake", file=sys.stderr)
         return 1
     kernel = ctx["kernel"]
     if ctx["form"] == "unrolled" and kernel["terms"] > forms.UNROLLED_TERM_WARNING:
-        print(f"stvkc_render: warning: the unrolled kernel has {kernel['terms']} terms (r = "
+        print(f"{program}: warning: the unrolled kernel has {kernel['terms']} terms (r = "
               f"{model.r}); compilers slow down sharply past about "
               f"{forms.UNROLLED_TERM_WARNING}: use --form table", file=sys.stderr)
-    write_outputs(files, args.output, ctx["name"])
+    try:
+        write_outputs(files, args.output, ctx["name"])
+    except OutputError as e:
+        print(f"{program}: error: {e}", file=sys.stderr)
+        return 1
     if not args.quiet:
-        print(f"stvkc_render: {ctx['name']}: r = {model.r}, {ctx['form']}, {ctx['scalar']} -> "
+        print(f"{program}: {ctx['name']}: r = {model.r}, {ctx['form']}, {ctx['scalar']} -> "
               f"{', '.join(sorted(files))}", file=sys.stderr)
     return 0

@@ -11,19 +11,26 @@ import re
 import struct
 from dataclasses import dataclass, field
 
-from . import data_files
+from . import data_files, input_file
 
 FORMAT = "stvkc-model"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2  # 2 added header_sha256; version 1 is still read, with a warning
+UNSEALED = "0" * 64
+_HEX64 = re.compile(r"[0-9a-f]{64}\Z")
 ALIGN = 64
 MAX_R = 1000  # as the C++ reader: C4 alone holds ~1.3e11 numbers at r = 1000
 MAX_DEPTH = 64  # as the C++ reader (kMaxHeaderDepth): a model header nests four levels deep
+MAX_STEPS = 10_000_000  # as kMaxSteps (generator/common/work_limits.hpp)
+MAX_NEWTON_ITERATIONS = 100  # as kMaxNewtonIterations
 INT32 = (-2**31, 2**31 - 1)  # the integer keys the C++ reader stores as int
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
 
-def _keyword_file():
-    return data_files.find("cxx_keywords.inc", "common")
+MAX_NAME_LENGTH = 64  # as kMaxNameLength (generator/common/cxx_name.hpp)
+
+
+def _name_file(name):
+    return data_files.find(name, "common")
 
 
 def _read_keywords(path):
@@ -32,8 +39,9 @@ def _read_keywords(path):
         return frozenset(line.split('"')[1] for line in f if line.lstrip().startswith('"'))
 
 
-# ONE list with the C++ readers (generator/common/cxx_name.hpp includes the same file).
-CXX_KEYWORDS = _read_keywords(_keyword_file())
+# ONE list with the C++ readers (generator/common/cxx_name.hpp includes the same files).
+CXX_KEYWORDS = _read_keywords(_name_file("cxx_keywords.inc"))
+CXX_TAKEN_NAMES = _read_keywords(_name_file("cxx_taken_names.inc"))
 
 
 class ModelFileError(Exception):
@@ -78,6 +86,7 @@ class Model:
     elements: list[int] | None = None  # num_elements x (dim + 1)
     num_vertices: int = 0
     num_elements: int = 0
+    warnings: list[str] = field(default_factory=list)  # for the CLI to print
 
     @property
     def num_pairs(self):
@@ -89,10 +98,15 @@ def name_problem(name):
     generator/common/cxx_name.hpp (the scene reader and the C++ model reader apply it too)."""
     if not isinstance(name, str) or not _IDENT.match(name):
         return "is not a C++ identifier (letters, digits and _, not starting with a digit)"
+    if len(name) > MAX_NAME_LENGTH:
+        return f"is longer than {MAX_NAME_LENGTH} characters"
     if name in CXX_KEYWORDS:
         return "is a C++ keyword"
     if "__" in name or re.match(r"_[A-Z]", name):
         return "is reserved in C++ (contains __ or starts with _ and a capital)"
+    if name in CXX_TAKEN_NAMES:
+        return ("is already used by the generated code or the standard headers (a namespace or "
+                "a macro such as std, Eigen, errno, assert)")
     return None
 
 
@@ -185,12 +199,10 @@ def _check_strings(path, node):
 
 def _parse_header(path):
     try:
-        with open(path, "rb") as f:
-            raw = f.read()
-    except FileNotFoundError:
-        _fail(path, "no such file; run `stvkc precompute SCENE -o NAME.json` first")
-    except OSError as e:
-        _fail(path, f"cannot read: {e.strerror}")
+        raw = input_file.read(path, "model file", "run `stvkc precompute SCENE -o NAME.json` "
+                              "first", input_file.MAX_MODEL_HEADER_BYTES)
+    except input_file.InputFileError as e:
+        raise ModelFileError(str(e)) from None
     try:
         text = raw.decode("utf-8-sig")  # a BOM is skipped, as nlohmann::json does
     except UnicodeDecodeError as e:
@@ -207,7 +219,44 @@ def _parse_header(path):
     if _depth(h) > MAX_DEPTH:
         _fail(path, f"the header nests deeper than {MAX_DEPTH} levels; it is not a model header")
     _check_strings(path, h)
-    return h
+    return h, raw
+
+
+def _digest_position(raw, value):
+    """Where the quoted header_sha256 `value` is in the header bytes, if it is there once."""
+    quoted = b'"' + value.encode() + b'"'
+    at = raw.find(quoted)
+    if at < 0 or raw.find(quoted, at + 1) >= 0:
+        return None
+    return at + 1
+
+
+def seal_header(raw):
+    """The header bytes with header_sha256 set to the SHA-256 of the bytes in which that value is
+    64 zeros (as generator/model/model_file.cpp's seal_model_header); other input unchanged."""
+    try:
+        value = json.loads(raw.decode("utf-8-sig")).get("header_sha256")
+    except (ValueError, AttributeError, RecursionError):
+        return raw
+    at = _digest_position(raw, value) if isinstance(value, str) and len(value) == 64 else None
+    if at is None:
+        return raw
+    unsealed = raw[:at] + UNSEALED.encode() + raw[at + 64:]
+    return unsealed[:at] + hashlib.sha256(unsealed).hexdigest().encode() + unsealed[at + 64:]
+
+
+def _check_header_digest(path, h, raw):
+    """The payload's SHA-256 does not cover the header: swapped array offsets or load arrays
+    passed every other check. header_sha256 covers the header bytes."""
+    value = h.get("header_sha256")
+    at = _digest_position(raw, value) if isinstance(value, str) and _HEX64.match(value) else None
+    if at is None:
+        _fail(path, f"key 'header_sha256' is {json.dumps(value)}, expected the 64 lowercase hex "
+                    f"digits written by `stvkc precompute`; rerun it")
+    unsealed = raw[:at] + UNSEALED.encode() + raw[at + 64:]
+    if hashlib.sha256(unsealed).hexdigest() != value:
+        _fail(path, "the header does not match its header_sha256; it was edited after `stvkc "
+                    "precompute` wrote it: rerun `stvkc precompute`")
 
 
 def _depth(value):
@@ -228,14 +277,21 @@ def load(path):
     The checks, in order, are those of docs/model_format.md ("What both readers check"); the C++
     reader (generator/model/model_file.cpp) applies the same ones, and tests/model_contract feeds
     both the same corrupted files."""
-    h = _parse_header(path)
+    h, raw = _parse_header(path)
     if not isinstance(h, dict) or h.get("format") != FORMAT:
         _fail(path, f"not an stvkc model file (expected \"format\": \"{FORMAT}\")")
     version = h.get("format_version")
-    if type(version) is not int or version != FORMAT_VERSION:
+    if type(version) is not int or version not in (1, FORMAT_VERSION):
         _fail(path, f"format_version {json.dumps(version)} is not supported: this renderer reads "
-                    f"format_version {FORMAT_VERSION}; regenerate the model with the matching "
-                    f"`stvkc precompute` or use the matching renderer")
+                    f"format_version 1 and {FORMAT_VERSION}; regenerate the model with the "
+                    f"matching `stvkc precompute` or use the matching renderer")
+    warnings = []
+    if version == 1:
+        warnings.append(f"{path}: model format version 1 has no header digest, so edits to its "
+                        f"header go unnoticed; rerun `stvkc precompute` to write version "
+                        f"{FORMAT_VERSION}")
+    else:
+        _check_header_digest(path, h, raw)
 
     name = _get(path, h, "name", (str,))
     problem = name_problem(name)
@@ -256,10 +312,11 @@ def load(path):
     damping_stiffness = _number(path, damping, "stiffness", "damping.", *nonneg)
     integ = _get(path, h, "integrator", (dict,))
     dt = _number(path, integ, "dt", "integrator.", lambda v: v > 0, " > 0")
-    steps = _int(path, integ, "steps", "integrator.", lo=0)
+    steps = _int(path, integ, "steps", "integrator.", lo=0, hi=MAX_STEPS)
     beta = _number(path, integ, "beta", "integrator.", lambda v: 0 <= v <= 0.5, " in [0, 0.5]")
     gamma = _number(path, integ, "gamma", "integrator.", lambda v: v > 0, " > 0")
-    newton = _int(path, integ, "newton_iterations", "integrator.", lo=1)
+    newton = _int(path, integ, "newton_iterations", "integrator.", lo=1,
+                  hi=MAX_NEWTON_ITERATIONS)
     codegen = _get(path, h, "codegen", (dict,))
     scalar = _choice(path, codegen, "scalar", ("double", "float"), "codegen.")
     form = _choice(path, codegen, "form", ("auto", "unrolled", "table"), "codegen.")
@@ -345,7 +402,7 @@ def load(path):
                   steps=steps, beta=beta, gamma=gamma, newton_iterations=newton, scalar=scalar,
                   form=form, embed_mesh=embed_mesh, basis=basis, provenance=provenance, K0=K0,
                   C3=C3, C4=C4, M=M, loads=loads, num_vertices=num_vertices,
-                  num_elements=num_elements)
+                  num_elements=num_elements, warnings=warnings)
     if embed_mesh:
         model.U, model.rest_positions, model.elements = U, rest_positions, elements
     return model
@@ -367,11 +424,16 @@ def _read_payload(path, h):
     size = _int(path, payload, "bytes", "payload.", lo=0, hi=2**64 - 1)
     digest = _get(path, payload, "sha256", (str,), "payload.")
     directory = _get(path, payload, "arrays", (dict,), "payload.")
+    # The size before reading: a payload far larger than the header says is not loaded.
+    on_disk = os.path.getsize(bin_path) if os.path.isfile(bin_path) else size
+    if on_disk != size and on_disk <= input_file.limit(input_file.MAX_MODEL_PAYLOAD_BYTES):
+        _fail(bin_path, f"payload is {on_disk} bytes, the header {path} says {size}; the "
+                        f"payload is truncated or from another run: rerun `stvkc precompute`")
     try:
-        with open(bin_path, "rb") as f:
-            data = f.read()
-    except OSError:
-        _fail(path, f"its payload {bin_path} is missing; keep NAME.json and NAME.bin together")
+        data = input_file.read(bin_path, "model payload", f"keep it beside {path} (payload.file "
+                               f"names it)", input_file.MAX_MODEL_PAYLOAD_BYTES)
+    except input_file.InputFileError as e:
+        raise ModelFileError(str(e)) from None
     if len(data) != size:
         _fail(bin_path, f"payload is {len(data)} bytes, the header {path} says {size}; the "
                         f"payload is truncated or from another run: rerun `stvkc precompute`")
