@@ -2,24 +2,8 @@
 # against it: find_package(stvkc) + stvk_add_model work outside the source tree.
 #   cmake -DBUILD_DIR=<stvkc build> -DSOURCE_DIR=<stvkc source> -DWORK=<scratch> -DPYTHON=<python3>
 #         -P embed_example.cmake
-foreach(_v BUILD_DIR SOURCE_DIR WORK PYTHON)
-  if(NOT ${_v})
-    message(FATAL_ERROR "embed_example.cmake: -D${_v}=... is required")
-  endif()
-endforeach()
-file(REMOVE_RECURSE "${WORK}")
-function(run what)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "${what} failed (${rc}):\n${out}\n${err}")
-  endif()
-  set(out "${out}" PARENT_SCOPE)
-endfunction()
-run("install" "${CMAKE_COMMAND}" --install "${BUILD_DIR}" --prefix "${WORK}/prefix")
-run("configure examples/embed" "${CMAKE_COMMAND}" -S "${SOURCE_DIR}/examples/embed"
-    -B "${WORK}/build" -G Ninja "-DCMAKE_PREFIX_PATH=${WORK}/prefix"
-    "-DPython3_EXECUTABLE=${PYTHON}")
-run("build examples/embed" "${CMAKE_COMMAND}" --build "${WORK}/build" -j 1)
+include("${CMAKE_CURRENT_LIST_DIR}/../cmake/standalone_example.cmake")
+stvkc_build_example(embed_example.cmake embed 1)
 run("run embed" "${WORK}/build/embed")
 message(STATUS "embed output:\n${out}")
 # 41 rows (t = 0, 0.05, ..., 2.0); the tip sags under gravity and the tip load.
