@@ -6,8 +6,10 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <algorithm>
 #include <string>
 
+#include "stvk/newmark.hpp"
 #include "stvk/status.hpp"
 
 namespace stvkc::bench {
@@ -96,6 +98,28 @@ void register_model(const ModelInfo& info) {
   // beam starts at rest and swings about its sag, so every step is a realistic one.
   benchmark::RegisterBenchmark((prefix + op_name(Op::step)).c_str(), [info](benchmark::State& st) {
     typename Model::Stepper stepper;
+    long diverged = 0;
+    for (auto _ : st) {
+      if (stepper.step() == stvk::Status::diverged) {
+        ++diverged;
+        stepper.reset();
+      }
+      benchmark::DoNotOptimize(stepper.q());
+    }
+    add_generated_counters(st, info, Op::step);
+    st.counters["diverged"] = static_cast<double>(diverged);
+    if constexpr (requires { stepper.newton_iterations_used(); }) {
+      st.counters["newton_per_step"] =
+          static_cast<double>(stepper.newton_iterations_used()) /
+          static_cast<double>(std::max<long>(1, stepper.steps_taken()));
+      st.counters["over_budget"] = static_cast<double>(stepper.over_budget_count());
+    }
+  })->Unit(benchmark::kMicrosecond);
+
+  // Today's unchecked step (stvk::NewmarkStepper) on the same model, beside the safe step above:
+  // what the line search and the end-of-step check cost when the first iteration is accepted.
+  benchmark::RegisterBenchmark((prefix + "step_newmark").c_str(), [info](benchmark::State& st) {
+    stvk::NewmarkStepper<Model> stepper;
     long diverged = 0;
     for (auto _ : st) {
       if (stepper.step() == stvk::Status::diverged) {

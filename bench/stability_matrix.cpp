@@ -20,6 +20,7 @@
 #include <string>
 #include <stvk/central_difference.hpp>
 #include <stvk/newmark.hpp>
+#include <stvk/safe_newmark.hpp>
 #include <vector>
 
 #include "common/error.hpp"
@@ -51,8 +52,11 @@ const std::vector<double> kDts = {1e-4, 1e-3, 1e-2, 1e-1};
 // load P = s E I / (L h/2). The measured strains of the full model are in the tables.
 const std::vector<double> kLevels = {1e-4, 1e-2, 0.1, 0.25, 0.5, 2.0};
 
-enum class Scheme { Implicit1, Implicit5, Explicit };
+enum class Scheme { Implicit1, Implicit5, Explicit, Safe1, Safe5 };
+// Today's steppers, which the sections below the comparison describe, and every scheme run.
 const Scheme kSchemes[] = {Scheme::Implicit1, Scheme::Implicit5, Scheme::Explicit};
+const Scheme kAllSchemes[] = {Scheme::Implicit1, Scheme::Implicit5, Scheme::Explicit, Scheme::Safe1,
+                              Scheme::Safe5};
 
 [[maybe_unused]] const char* scheme_name(Scheme s) {
   switch (s) {
@@ -62,6 +66,10 @@ const Scheme kSchemes[] = {Scheme::Implicit1, Scheme::Implicit5, Scheme::Explici
       return "implicit, 5 Newton";
     case Scheme::Explicit:
       return "explicit";
+    case Scheme::Safe1:
+      return "safe step, budget 1 Newton";
+    case Scheme::Safe5:
+      return "safe step, budget 5 Newton";
   }
   return "?";
 }
@@ -73,10 +81,15 @@ const char* scheme_short(Scheme s) {
       return "imp5";
     case Scheme::Explicit:
       return "expl";
+    case Scheme::Safe1:
+      return "safe1";
+    case Scheme::Safe5:
+      return "safe5";
   }
   return "?";
 }
 bool is_explicit(Scheme s) { return s == Scheme::Explicit; }
+bool is_safe(Scheme s) { return s == Scheme::Safe1 || s == Scheme::Safe5; }
 
 double tip_force(double E, double level) {
   return level * E * kInertia / (kLength * 0.5 * kHeight);
@@ -279,6 +292,13 @@ struct ReducedRun {
   double drift = std::numeric_limits<double>::quiet_NaN();  // after the release
   std::vector<Eigen::VectorXd> q;                           // steps 0 … last good
   double seconds = 0;
+  // The check the issue counts silent failures with: max over the returned states of their
+  // energy over the stepper's budget, and whether any step said something else than ok/fallback.
+  double max_energy_ratio = 0;
+  bool flagged = false;
+  int over_budget = 0;
+  int steps_done = 0;
+  double newton_iterations = 0;  // in all (fixed per step for today's stepper)
 };
 
 template <class Stepper>
@@ -301,6 +321,14 @@ void step_through(Stepper& stepper, const ReducedModel& model, int steps, double
   double e_ref = std::numeric_limits<double>::quiet_NaN(), worst = 0.0;
   for (int n = 1; n <= steps; ++n) {
     const stvk::Status s = stepper.step();
+    out.steps_done = n;
+    if (s != stvk::Status::ok && s != stvk::Status::fallback) out.flagged = true;
+    out.over_budget += s == stvk::Status::over_budget;
+    {
+      const double ratio = energy() / stepper.budget();
+      out.max_energy_ratio =
+          std::max(out.max_energy_ratio, std::isfinite(ratio) ? ratio : HUGE_VAL);
+    }
     if (s == stvk::Status::diverged) {
       out.diverged = true;
       out.diverged_at = n;
@@ -332,11 +360,12 @@ ReducedModel cell_model(const MaterialSetup& m, double dt, double level, Scheme 
   model.integrator.steps = m.steps(dt);
   model.integrator.beta = is_explicit(scheme) ? 0.0 : 0.25;
   model.integrator.gamma = 0.5;
-  model.integrator.newton_iterations = scheme == Scheme::Implicit5 ? 5 : 1;
+  model.integrator.newton_iterations =
+      scheme == Scheme::Implicit5 || scheme == Scheme::Safe5 ? 5 : 1;
   return model;
 }
 
-ReducedRun run_reduced(const ReducedModel& model) {
+ReducedRun run_reduced(const ReducedModel& model, Scheme scheme) {
   ReducedRun out;
   const ReferenceModel ref(&model);
   const auto t0 = std::chrono::steady_clock::now();
@@ -344,9 +373,14 @@ ReducedRun run_reduced(const ReducedModel& model) {
   if (model.integrator.beta == 0.0) {
     stvk::CentralDifferenceStepper<ReferenceModel> st(ref);
     step_through(st, model, model.integrator.steps, release, out);
+  } else if (is_safe(scheme)) {
+    stvk::SafeNewmarkStepper<ReferenceModel> st(ref);
+    step_through(st, model, model.integrator.steps, release, out);
+    out.newton_iterations = static_cast<double>(st.newton_iterations_used());
   } else {
     stvk::NewmarkStepper<ReferenceModel> st(ref);
     step_through(st, model, model.integrator.steps, release, out);
+    out.newton_iterations = double(out.steps_done) * model.integrator.newton_iterations;
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
@@ -387,6 +421,12 @@ struct Cell {
   double q_ratio() const { return red.max_q / linear_q; }
   bool bounded() const { return q_ratio() <= kBoundRatio; }
   bool stable() const { return !red.diverged && red.finite && bounded(); }
+  // A failure no step reported: the energy above 1.5 × the budget, or the error above 0.5,
+  // while every step said ok (or fallback).
+  bool silent_energy() const { return !red.flagged && red.max_energy_ratio > 1.5; }
+  bool silent_error() const { return !red.flagged && error > 0.5; }
+  bool silent() const { return silent_energy() || silent_error(); }
+  bool full_fine() const { return full.ok() && !full.inverted(); }
   static constexpr double kBoundRatio = 2.5;  // a suddenly applied linear load peaks at 2×
 };
 
@@ -604,7 +644,7 @@ int main(int argc, char** argv) {
           for (bool expl : {false, true}) {
             FullRun full = run_full(m, dt, level, expl ? Scheme::Explicit : Scheme::Implicit1);
             full_seconds += full.seconds;
-            for (Scheme sc : kSchemes) {
+            for (Scheme sc : kAllSchemes) {
               if (is_explicit(sc) != expl) continue;
               Cell c;
               c.mat = &m;
@@ -613,7 +653,7 @@ int main(int argc, char** argv) {
               c.scheme = sc;
               c.steps = m.steps(dt);
               const ReducedModel model = cell_model(m, dt, level, sc);
-              c.red = run_reduced(model);
+              c.red = run_reduced(model, sc);
               reduced_seconds += c.red.seconds;
               c.linear_q = m.model.K0.llt().solve(model.loads[0].force).norm();
               c.full = {full.status, full.fail_step, full.strain};
@@ -639,17 +679,21 @@ int main(int argc, char** argv) {
       std::ofstream csv(out_csv);
       csv << "E,nu,plane,dt,steps,level,scheme,status,diverged_at,fallbacks,max_q,linear_q,"
              "drift,error_vs_full,full_status,full_fail_step,full_max_strain,full_min_stretch,"
-             "full_min_detF\n";
+             "full_min_detF,flagged,over_budget_steps,max_energy_over_budget,mean_newton,"
+             "us_per_step\n";
       for (const Cell& c : cells)
         csv << fmt::format(
             "{},{},{},{},{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{:.6g},"
-            "{:.6g},{:.6g}\n",
+            "{:.6g},{:.6g},{},{},{:.6g},{:.6g},{:.6g}\n",
             c.mat->E, c.mat->nu, c.mat->plane == Plane::Strain ? "strain" : "stress", c.dt, c.steps,
             c.level, scheme_short(c.scheme),
             c.red.diverged ? "diverged" : (c.stable() ? "ok" : "unbounded"), c.red.diverged_at,
             c.red.fallbacks, c.red.max_q, c.linear_q, c.red.drift, c.error,
             full_status_name(c.full.status), c.full.fail_step, c.full.strain.max_strain,
-            c.full.strain.min_stretch, c.full.strain.min_det);
+            c.full.strain.min_stretch, c.full.strain.min_det, c.red.flagged ? 1 : 0,
+            c.red.over_budget, c.red.max_energy_ratio,
+            c.red.newton_iterations / std::max(1, c.red.steps_done),
+            1e6 * c.red.seconds / std::max(1, c.red.steps_done));
     }
 
     Markdown add;
@@ -665,7 +709,7 @@ int main(int argc, char** argv) {
     std::map<std::pair<int, double>, Count> implicit_by_level;  // (scheme, level)
     std::vector<const Cell*> small_load_failures;
     for (const Cell& c : cells) {
-      if (c.mat->plane != Plane::Stress) continue;
+      if (c.mat->plane != Plane::Stress || is_safe(c.scheme)) continue;
       if (is_explicit(c.scheme)) {
         Count& k = c.dt < c.mat->dt_crit_red() ? expl_below : expl_above;
         ++k.total;
@@ -739,6 +783,77 @@ int main(int argc, char** argv) {
         "(*min stretch*, min σ_i(F)) and its min det F, over the elements and the steps it "
         "completed (det F ≤ 0: an inverted element, in bold).\n\n",
         stvk::Settings<double>{}.divergence_factor, Cell::kBoundRatio);
+
+    // --- The safe step against today's stepper ---
+    add("## The safe step against today's stepper\n\n");
+    add("Every cell of the matrix (plane stress and plane strain, @CELLS_PER_SCHEME@ per scheme) "
+        "run once more "
+        "with `SafeNewmarkStepper` (`runtime/stvk/safe_newmark.hpp`: Newton on the incremental "
+        "potential Φ with a backtracking line search, a modified LDLᵀ where the tangent is "
+        "indefinite, and the energy check on the state it returns), its budget 1 or 5 Newton "
+        "iterations per step and the default policy on a failed check (retry with up to {} "
+        "iterations, then 2, 4, … {} substeps), beside today's `NewmarkStepper` with 1 or 5 "
+        "iterations. The full-space reference now globalizes its Newton with the same line "
+        "search. *stable*: finite, bounded and not diverged (as above). *flagged*: some step "
+        "returned `diverged` or `over budget`. *silent*: not flagged, yet the energy of a "
+        "returned state exceeded 1.5 × the budget (*energy*) or the error against the full run "
+        "exceeded 0.5 (*error*). *unstable, full fine*: not stable while the full reference "
+        "converged without inverting an element. *Newton/step* and *µs/step*: the mean over the "
+        "cells' steps (µs of the `ReferenceModel` evaluator, r = {}, on a loaded machine: "
+        "relative, not absolute, cost).\n\n",
+        stvk::Settings<double>{}.retry_iterations, stvk::Settings<double>{}.max_substeps,
+        kBasisSize);
+    {
+      add("| scheme | cells | stable | flagged | silent (energy) | silent (error) | unstable, "
+          "full fine | Newton/step | µs/step |\n");
+      add("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
+      int per_scheme = 0;
+      for (Scheme sc : kAllSchemes) {
+        int total = 0, stable = 0, flagged = 0, s_energy = 0, s_error = 0, unstable_full_fine = 0;
+        double iters = 0, seconds = 0;
+        long steps = 0;
+        for (const Cell& c : cells) {
+          if (c.scheme != sc) continue;
+          ++total;
+          stable += c.stable();
+          flagged += c.red.flagged;
+          s_energy += c.silent_energy();
+          s_error += c.silent_error() && !c.silent_energy();
+          unstable_full_fine += !c.stable() && c.full_fine();
+          iters += c.red.newton_iterations;
+          seconds += c.red.seconds;
+          steps += c.red.steps_done;
+        }
+        per_scheme = total;
+        add("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", scheme_name(sc), total, stable,
+            flagged, s_energy, s_error, unstable_full_fine,
+            is_explicit(sc) ? std::string("—") : num(iters / std::max<long>(1, steps), 3),
+            num(1e6 * seconds / std::max<long>(1, steps), 3));
+      }
+      add("\n");
+      md.replace(md.find("@CELLS_PER_SCHEME@"), 18, std::to_string(per_scheme));
+      // The safe step's silent failures one by one (the goal is none).
+      std::string list;
+      for (const Cell& c : cells)
+        if (is_safe(c.scheme) && c.silent())
+          list += fmt::format("{} dt = {} s = {} {}: E/budget {}, error {}, full {}{}; ",
+                              mat_name(*c.mat), sci(c.dt, 0), num(c.level), scheme_short(c.scheme),
+                              num(c.red.max_energy_ratio), sci(c.error), full_status(c.full),
+                              c.full.inverted() ? " (inverted)" : "");
+      if (!list.empty()) {
+        list.resize(list.size() - 2);
+        add("Silent failures of the safe step: {}.\n\n", list);
+      }
+      std::string unstable;
+      for (const Cell& c : cells)
+        if (is_safe(c.scheme) && !c.stable() && c.full_fine())
+          unstable += fmt::format("{} dt = {} s = {} {} ({}); ", mat_name(*c.mat), sci(c.dt, 0),
+                                  num(c.level), scheme_short(c.scheme), red_status(c));
+      if (!unstable.empty()) {
+        unstable.resize(unstable.size() - 2);
+        add("Safe-step cells not stable where the full reference is fine: {}.\n\n", unstable);
+      }
+    }
 
     // --- Summary paragraph ---
     add("## Measured stable region\n\n");
@@ -981,7 +1096,7 @@ int main(int argc, char** argv) {
       for (const Cell& c : cells) {
         if (c.mat->plane != Plane::Stress) continue;
         all_finite = all_finite && c.red.finite;
-        if (is_explicit(c.scheme)) continue;
+        if (is_explicit(c.scheme) || is_safe(c.scheme)) continue;
         ++impl_total;
         fb_cells += c.red.fallbacks > 0;
         const bool full_bad = !c.full.ok() || c.full.inverted();

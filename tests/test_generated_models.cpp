@@ -23,7 +23,7 @@
 #include "lbracket6.hpp"          // precomputed from examples/lbracket/scene.toml at build time
 #include "model/model_file.hpp"
 #include "reduced/reference_evaluator.hpp"
-#include "stvk/newmark.hpp"
+#include "stvk/safe_newmark.hpp"
 
 namespace {
 
@@ -111,7 +111,7 @@ template <class Model>
 void expect_same_trajectory(const ReducedModel& m, double tol) {
   typename Model::Stepper gen;
   stvkc::ReferenceModel ref_model(&m);
-  stvk::NewmarkStepper<stvkc::ReferenceModel> ref(ref_model);
+  stvk::SafeNewmarkStepper<stvkc::ReferenceModel> ref(ref_model);
   for (int n = 0; n < 100; ++n) {
     ASSERT_NE(gen.step(), stvk::Status::diverged) << "step " << n;
     ASSERT_NE(ref.step(), stvk::Status::diverged) << "step " << n;

@@ -8,6 +8,7 @@
 #include <new>
 #include <stvk/central_difference.hpp>
 #include <stvk/newmark.hpp>
+#include <stvk/safe_newmark.hpp>
 
 // Counts heap allocations made while `counting` is set (this test binary's operator new).
 namespace {
@@ -249,6 +250,127 @@ TEST(RuntimeSteppers, UserForceSetAtRestActsFromTheFirstStep) {
   EXPECT_GT(explicit_.q()[0], 0.0);
   explicit_.reset();
   EXPECT_EQ(explicit_.qddot()[0], 1.0) << "the user force survives reset()";
+}
+
+}  // namespace
+
+namespace {
+
+double springs_energy(const double* q, const double* v) {
+  return 0.5 * Eigen::Map<const Eigen::Vector3d>(v).squaredNorm() + Linear3::energy(q);
+}
+
+// With the first Newton iteration accepted, the safe step is NewmarkStepper's step (the same
+// linearization at q_n, the same solve) at the same cost: one force-and-stiffness evaluation per
+// step, the one at the state it returns, reused by the next step.
+TEST(RuntimeSafeNewmark, AcceptedFirstIterationIsTodaysStepAtOneEvaluation) {
+  reset_springs();
+  Linear3::cubic = 1e3;
+  Linear3::s.damping_mass = 0.2;
+  Linear3::s.damping_stiffness = 1e-4;
+  stvk::NewmarkStepper<Linear3> old;
+  stvk::SafeNewmarkStepper<Linear3> safe;
+  const double q0[3] = {0.2, 0.1, -0.1};
+  old.reset_to(q0, nullptr);
+  safe.reset_to(q0, nullptr);
+  for (int n = 0; n < 500; ++n) {
+    ASSERT_EQ(old.step(), stvk::Status::ok);
+    ASSERT_EQ(safe.step(), stvk::Status::ok) << "step " << n;
+  }
+  const Eigen::Map<const Eigen::Vector3d> a(old.q()), b(safe.q());
+  // The same arithmetic in another order: round-off only, over 500 steps.
+  EXPECT_LT((a - b).norm() / a.norm(), 1e-12);
+  EXPECT_EQ(safe.newton_iterations_used(), 500);
+  EXPECT_EQ(safe.evaluations_used(), 501);  // the first step evaluates q_0 too
+}
+
+// A hardening spring pulled far out at a large step: one linearization overshoots and the state
+// gains energy. NewmarkStepper returns it as ok; the safe step never hands it out.
+TEST(RuntimeSafeNewmark, EnergyGainIsNeverReturnedAsOk) {
+  reset_springs();
+  Linear3::cubic = 1e7;
+  Linear3::s.dt = 5e-2;
+  const double q0[3] = {0.3, -0.2, 0.1};
+  stvk::NewmarkStepper<Linear3> old;
+  old.reset_to(q0, nullptr);
+  int old_bad_ok = 0;
+  for (int n = 0; n < 200; ++n) {
+    const stvk::Status s = old.step();
+    if (s == stvk::Status::diverged) break;
+    if (springs_energy(old.q(), old.qdot()) > 1.5 * old.budget()) ++old_bad_ok;
+  }
+  ASSERT_GT(old_bad_ok, 0) << "the case no longer shows today's silent energy gain";
+
+  for (stvk::OnFailure policy :
+       {stvk::OnFailure::keep, stvk::OnFailure::retry, stvk::OnFailure::substep}) {
+    Linear3::s.on_failure = policy;
+    stvk::SafeNewmarkStepper<Linear3> safe;
+    safe.reset_to(q0, nullptr);
+    int over = 0;
+    for (int n = 0; n < 200; ++n) {
+      const Eigen::Vector3d before = Eigen::Map<const Eigen::Vector3d>(safe.q());
+      const double t_before = safe.time();
+      const stvk::Status s = safe.step();
+      const double E = springs_energy(safe.q(), safe.qdot());
+      ASSERT_TRUE(std::isfinite(E));
+      ASSERT_LE(E, 1.5 * safe.budget() * (1 + 1e-12)) << "step " << n << ": " << to_string(s);
+      if (s == stvk::Status::over_budget) ++over;
+      if (s == stvk::Status::over_budget && policy == stvk::OnFailure::keep) {
+        EXPECT_EQ((Eigen::Map<const Eigen::Vector3d>(safe.q()) - before).norm(), 0.0);
+        EXPECT_EQ(safe.time(), t_before);
+        break;  // the app would change something (dt, the policy); stepping on repeats it
+      }
+      if (s == stvk::Status::diverged) break;
+    }
+    EXPECT_GT(over, 0) << "policy " << static_cast<int>(policy);
+  }
+}
+
+// A negative stiffness far beyond the inertia term: the tangent is indefinite, the modified
+// LDLᵀ gives a descent direction, and the step says fallback.
+TEST(RuntimeSafeNewmark, IndefiniteTangentIsModifiedNotSolvedUphill) {
+  reset_springs();
+  Linear3::k_first = -1e6;
+  stvk::SafeNewmarkStepper<Linear3> stepper;
+  const double q0[3] = {1e-9, 0, 0};
+  stepper.reset_to(q0, nullptr);
+  const stvk::Status s = stepper.step();
+  EXPECT_TRUE(s == stvk::Status::fallback || s == stvk::Status::over_budget) << to_string(s);
+  EXPECT_EQ(stepper.fallback_count(), 1);
+  EXPECT_TRUE(std::isfinite(stepper.q()[0]));
+  // Downhill on Φ: the unstable coordinate moves away from 0 in its own direction.
+  EXPECT_GT(stepper.q()[0], 1e-9);
+}
+
+TEST(RuntimeSafeNewmark, EveryPathAllocatesNothing) {
+  reset_springs();
+  Linear3::cubic = 1e3;
+  Linear3::s.newton_iterations = 3;
+  Linear3::s.damping_stiffness = 1e-3;
+  const double push[3] = {1, 2, 3};
+  for (stvk::OnFailure policy :
+       {stvk::OnFailure::keep, stvk::OnFailure::retry, stvk::OnFailure::substep}) {
+    Linear3::cubic = 1e3;
+    Linear3::k_first = 100;
+    Linear3::s.dt = 1e-2;
+    Linear3::s.on_failure = policy;
+    stvk::SafeNewmarkStepper<Linear3> stepper;
+    stepper.set_user_force(push);
+    const double q0[3] = {0.3, -0.2, 0.1};
+    stepper.reset_to(q0, nullptr);
+    allocations = 0;
+    counting = true;
+    for (int n = 0; n < 100; ++n) stepper.step();
+    Linear3::cubic = 1e7;  // the over-budget paths (as in EnergyGainIsNeverReturnedAsOk)
+    Linear3::s.dt = 5e-2;
+    stepper.set_settings(Linear3::s);
+    for (int n = 0; n < 50; ++n) stepper.step();
+    Linear3::k_first = -1e6;  // the modified factorization
+    stepper.step();
+    counting = false;
+    EXPECT_EQ(allocations.load(), 0);
+    EXPECT_GT(stepper.over_budget_count(), 0);
+  }
 }
 
 }  // namespace

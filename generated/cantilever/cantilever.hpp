@@ -6,7 +6,7 @@
 #pragma once
 // What an app includes: the model (cantilever_model.hpp) and its stepper, cantilever::Stepper.
 #include "cantilever_model.hpp"
-#include "stvk/newmark.hpp"
+#include "stvk/safe_newmark.hpp"
 
 namespace stvk::models::cantilever {
 

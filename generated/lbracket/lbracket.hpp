@@ -6,7 +6,7 @@
 #pragma once
 // What an app includes: the model (lbracket_model.hpp) and its stepper, lbracket::Stepper.
 #include "lbracket_model.hpp"
-#include "stvk/newmark.hpp"
+#include "stvk/safe_newmark.hpp"
 
 namespace stvk::models::lbracket {
 

@@ -18,7 +18,9 @@ struct Model {
   using Scalar = double;
   static constexpr int r = 16;
   static constexpr bool kMassIdentity = true;
-  using Stepper = stvk::NewmarkStepper<Model>;
+  // Newton on the incremental potential with a line search and a checked result
+  // (stvk/safe_newmark.hpp); stvk::NewmarkStepper<Model> is the unchecked step
+  using Stepper = stvk::SafeNewmarkStepper<Model>;
 
   static constexpr int size() { return r; }
 
@@ -29,6 +31,10 @@ struct Model {
     s.beta = 0.25;
     s.gamma = 0.5;
     s.newton_iterations = 1;
+    s.on_failure = stvk::OnFailure::substep;
+    s.retry_iterations = 10;
+    s.max_substeps = 8;
+    s.energy_tolerance = 1.5;
     s.damping_mass = 0.5;
     s.damping_stiffness = 0.0;
     return s;

@@ -116,7 +116,11 @@ void write_model(const ReducedModel& m, const std::filesystem::path& header) {
                      {"steps", m.integrator.steps},
                      {"beta", m.integrator.beta},
                      {"gamma", m.integrator.gamma},
-                     {"newton_iterations", m.integrator.newton_iterations}};
+                     {"newton_iterations", m.integrator.newton_iterations},
+                     {"on_failure", m.integrator.on_failure},
+                     {"retry_iterations", m.integrator.retry_iterations},
+                     {"max_substeps", m.integrator.max_substeps},
+                     {"energy_tolerance", m.integrator.energy_tolerance}};
   j["codegen"] = {
       {"scalar", m.codegen.scalar}, {"form", m.codegen.form}, {"embed_mesh", m.codegen.embed_mesh}};
   j["loads"] = loads;
@@ -466,6 +470,16 @@ ReducedModel read_model(const std::filesystem::path& header) {
   m.integrator.gamma = rd.number(
       in, "gamma", [](double v) { return v > 0; }, " > 0");
   m.integrator.newton_iterations = rd.get_in<int>(in, "newton_iterations", 1, kMaxInt);
+  // The safe step's budget: absent from model files written before it (defaults then).
+  if (in.contains("on_failure"))
+    m.integrator.on_failure = rd.choice(in, "on_failure", {"keep", "retry", "substep"});
+  if (in.contains("retry_iterations"))
+    m.integrator.retry_iterations = rd.get_in<int>(in, "retry_iterations", 1, kMaxInt);
+  if (in.contains("max_substeps"))
+    m.integrator.max_substeps = rd.get_in<int>(in, "max_substeps", 1, 1 << 20);
+  if (in.contains("energy_tolerance"))
+    m.integrator.energy_tolerance = rd.number(
+        in, "energy_tolerance", [](double v) { return v >= 1; }, " >= 1");
   const Json& cg = rd.object(j, "codegen");
   m.codegen.scalar = rd.choice(cg, "scalar", {"double", "float"});
   m.codegen.form = rd.choice(cg, "form", {"auto", "unrolled", "table"});

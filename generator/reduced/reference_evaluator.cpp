@@ -69,6 +69,12 @@ stvk::Settings<double> ReferenceModel::settings() const {
   s.beta = m_->integrator.beta;
   s.gamma = m_->integrator.gamma;
   s.newton_iterations = m_->integrator.newton_iterations;
+  s.on_failure = m_->integrator.on_failure == "keep"    ? stvk::OnFailure::keep
+                 : m_->integrator.on_failure == "retry" ? stvk::OnFailure::retry
+                                                        : stvk::OnFailure::substep;
+  s.retry_iterations = m_->integrator.retry_iterations;
+  s.max_substeps = m_->integrator.max_substeps;
+  s.energy_tolerance = m_->integrator.energy_tolerance;
   s.damping_mass = m_->damping.mass;
   s.damping_stiffness = m_->damping.stiffness;
   return s;

@@ -67,6 +67,10 @@ SolverRun run_solver(const CompiledSolver& s, int r, int steps) {
       summary >> run.fallbacks;
     else if (key == "diverged_at")
       summary >> run.diverged_at;
+    else if (key == "over_budget")
+      summary >> run.over_budget;
+    else if (key == "mean_newton")
+      summary >> run.mean_newton;
     else if (key == "median_step_us")
       summary >> run.median_step_us;
   }

@@ -21,6 +21,8 @@ struct SolverRun {
   int steps = 0;      // steps completed
   int fallbacks = 0;
   int diverged_at = -1;
+  int over_budget = 0;          // steps the safe step needed more than its Newton budget for
+  double mean_newton = 0.0;     // Newton iterations per step
   double median_step_us = 0.0;  // measured inside the compiled solver
 };
 

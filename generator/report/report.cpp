@@ -128,6 +128,8 @@ ReportResult run_report(const ReportOptions& o) {
   full_row.precompute_seconds = full_row.compile_seconds = kNaN;
   full_row.step_us = full_step_us;
   full_row.speedup = 1.0;
+  full_row.mean_newton =
+      static_cast<double>(fs_stats.newton_iterations) / std::max(1, fs_stats.steps);
   res.rows.push_back(full_row);
 
   // The tracked vertex: the one that moves most.
@@ -188,6 +190,7 @@ ReportResult run_report(const ReportOptions& o) {
       g.static_error = static_err;
       g.fallbacks = run.fallbacks;
       g.diverged_at = run.diverged_at;
+      g.mean_newton = run.mean_newton;
       res.rows.push_back(g);
 
       // The generic tables, with the same stepper.
@@ -206,6 +209,7 @@ ReportResult run_report(const ReportOptions& o) {
       e.trajectory_error = ref_err.euclid;
       e.trajectory_error_mass = ref_err.mass;
       e.fallbacks = rs.fallbacks;
+      e.mean_newton = m.integrator.newton_iterations;
       e.diverged_at = rs.diverged ? rs.diverged_at : -1;
       res.rows.push_back(e);
 
@@ -219,6 +223,7 @@ ReportResult run_report(const ReportOptions& o) {
       pr.speedup = full_step_us / pr.step_us;
       pr.trajectory_error = pr.trajectory_error_mass = kNaN;  // equals the polynomial's
       pr.fallbacks = 0;
+      pr.mean_newton = m.integrator.newton_iterations;
       pr.diverged_at = -1;
       res.rows.push_back(pr);
 

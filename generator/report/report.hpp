@@ -32,6 +32,7 @@ struct ReportRow {
   double static_error = 0.0;           // ‖u_s − u_s,full‖ / ‖u_s,full‖
   int fallbacks = 0;
   int diverged_at = -1;
+  double mean_newton = 0.0;  // Newton iterations per step (the full space's to its tolerance)
 };
 
 struct TrackedSeries {

@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
     std::fwrite(q, sizeof(double), Model::r, out);
   };
   record();
-  int fallbacks = 0, diverged_at = -1, done = 0;
+  int fallbacks = 0, over_budget = 0, diverged_at = -1, done = 0;
   for (int n = 1; n <= steps; ++n) {
     const stvk::Status s = stepper.step();
     if (s == stvk::Status::diverged) {
@@ -39,10 +39,16 @@ int main(int argc, char** argv) {
       break;
     }
     if (s == stvk::Status::fallback) ++fallbacks;
+    if (s == stvk::Status::over_budget) ++over_budget;
     record();
     done = n;
   }
   std::fclose(out);
+  // Newton iterations per step of that run: counted by the safe step, fixed for the others.
+  double mean_newton = stepper.settings().newton_iterations;
+  if constexpr (requires { stepper.newton_iterations_used(); })
+    mean_newton = static_cast<double>(stepper.newton_iterations_used()) /
+                  static_cast<double>(std::max<long>(1, stepper.steps_taken()));
 
   // Timing: the same trajectory three more times, in batches of 10 steps; the median batch.
   constexpr int kBatch = 10;
@@ -57,7 +63,9 @@ int main(int argc, char** argv) {
     }
   }
   std::nth_element(batches.begin(), batches.begin() + batches.size() / 2, batches.end());
-  std::printf("steps %d\nfallbacks %d\ndiverged_at %d\nmedian_step_us %.6g\n", done, fallbacks,
-              diverged_at, batches[batches.size() / 2]);
+  std::printf(
+      "steps %d\nfallbacks %d\nover_budget %d\ndiverged_at %d\nmean_newton %.6g\n"
+      "median_step_us %.6g\n",
+      done, fallbacks, over_budget, diverged_at, mean_newton, batches[batches.size() / 2]);
   return 0;
 }

@@ -82,7 +82,13 @@ struct Integrator {
   int steps = 1000;
   double beta = 0.25;
   double gamma = 0.5;
-  int newton_iterations = 1;  // reduced solver
+  int newton_iterations = 1;  // reduced solver: the safe step's budget per step
+  // What the safe step does when its check fails within newton_iterations (stvk::Settings):
+  // "keep", "retry" (up to retry_iterations) or "substep" (retry, then up to max_substeps).
+  std::string on_failure = "substep";
+  int retry_iterations = 10;
+  int max_substeps = 8;
+  double energy_tolerance = 1.5;  // the check: energy at most this × the energy budget
   // Full-space reference: Newton until the residual falls below tolerance relative to the load
   // scale, at most max_newton_iterations.
   double tolerance = 1e-10;

@@ -522,7 +522,8 @@ Integrator Reader::read_integrator(const toml::table& root) const {
   const std::string_view p = "integrator";
   check_keys(
       *t, p,
-      {"dt", "steps", "beta", "gamma", "newton_iterations", "tolerance", "max_newton_iterations"});
+      {"dt", "steps", "beta", "gamma", "newton_iterations", "tolerance", "max_newton_iterations",
+       "on_failure", "retry_iterations", "max_substeps", "energy_tolerance"});
   if (auto dt = number(*t, p, "dt")) {
     check(*dt, dt->value > 0.0, "must be > 0 (time step in s)");
     in.dt = dt->value;
@@ -554,6 +555,21 @@ Integrator Reader::read_integrator(const toml::table& root) const {
   if (auto n = integer(*t, p, "max_newton_iterations")) {
     check(*n, n->value >= 1, "must be >= 1");
     in.max_newton_iterations = n->value;
+  }
+  if (auto policy = choice(*t, p, "on_failure", {"keep", "retry", "substep"}))
+    in.on_failure = policy->value;
+  if (auto n = integer(*t, p, "retry_iterations")) {
+    check(*n, n->value >= 1, "must be >= 1 (Newton iterations of a retried step)");
+    in.retry_iterations = n->value;
+  }
+  if (auto n = integer(*t, p, "max_substeps")) {
+    check(*n, n->value >= 1 && (n->value & (n->value - 1)) == 0,
+          "must be a power of two >= 1 (the finest split of a failed step)");
+    in.max_substeps = n->value;
+  }
+  if (auto x = number(*t, p, "energy_tolerance")) {
+    check(*x, x->value >= 1.0, "must be >= 1 (the check: energy at most this × the budget)");
+    in.energy_tolerance = x->value;
   }
   return in;
 }

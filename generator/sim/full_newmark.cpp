@@ -85,13 +85,36 @@ FullSimStats simulate_full(const StvkFem<2>& fem, const std::vector<NodalLoad>& 
     } else {
       const auto c = stvk::NewmarkCoefficients<double>::make(in.dt, in.beta, in.gamma);
       const Eigen::VectorXd u0 = u, v0 = v, a0 = a;
+      // Newton globalized on the incremental potential in y = u − u_n (runtime/stvk/
+      // safe_newmark.hpp has the derivation): Φ(y) = ½ c yᵀMy − yᵀMb + W(u) − f_extᵀy
+      // + β_K (½ a4 yᵀK_n y + yᵀK_n e). The residual and its Jacobian stay today's (damping with
+      // K(u)), so a step whose full Newton updates all lower Φ takes exactly today's path; Φ,
+      // with the damping linearized at u_n, is the merit function of the backtracking.
+      const double cm = c.a1 + alpha * c.a4;
+      const Eigen::VectorXd e = c.a5 * v0 + c.a6 * a0;
+      const Eigen::VectorXd Mb = M * (c.a2 * v0 + c.a3 * a0 - alpha * e);
+      SparseMatrix Kn;
+      Eigen::VectorXd Kne;
+      auto potential = [&](const Eigen::VectorXd& y, double W) {
+        double p = 0.5 * cm * y.dot(M * y) - y.dot(Mb) + W - fe.dot(y);
+        if (betaK != 0.0) p += betaK * (0.5 * c.a4 * y.dot(Kn * y) + y.dot(Kne));
+        return p;
+      };
+      Eigen::VectorXd y = Eigen::VectorXd::Zero(n);
+      double phi = 0.0;
       int it = 0;
       double rel = 0.0;
       for (;;) {
-        const Eigen::VectorXd du = u - u0;
-        a = c.a1 * du - c.a2 * v0 - c.a3 * a0;
-        v = c.a4 * du + c.a5 * v0 + c.a6 * a0;
+        a = c.a1 * y - c.a2 * v0 - c.a3 * a0;
+        v = c.a4 * y + e;
         fem.force_and_stiffness(full(u), R, K);
+        if (it == 0) {
+          if (betaK != 0.0) {
+            Kn = K;
+            Kne = Kn * e;
+          }
+          phi = potential(y, fem.energy(full(u)));
+        }
         const Eigen::VectorXd Ma = M * a;
         Eigen::VectorXd r = Ma + R - fe;
         if (alpha != 0.0) r += alpha * (M * v);
@@ -104,14 +127,48 @@ FullSimStats simulate_full(const StvkFem<2>& fem, const std::vector<NodalLoad>& 
         // Newton then converges linearly instead of quadratically when β_K > 0.
         combine(A, c.a1 + alpha * c.a4, M, 1.0 + betaK * c.a4, K);
         factorize(solver, A, step, t);
-        const Eigen::VectorXd delta = solver.solve(r);
-        u -= delta;
+        Eigen::VectorXd delta = solver.solve(r);
+        // Φ's gradient differs from the residual only by the damping's K(u) − K_n.
+        Eigen::VectorXd grad = r;
+        if (betaK != 0.0) grad += betaK * (Kn * v - K * v);
+        double slope = -grad.dot(delta);
+        // An indefinite tangent (an element collapsing) can point uphill: shift it by the mass
+        // until the direction descends.
+        for (double shift = cm; !(slope < 0.0) && shift < 1e12 * cm; shift *= 8.0) {
+          combine(A, c.a1 + alpha * c.a4 + shift, M, 1.0 + betaK * c.a4, K);
+          factorize(solver, A, step, t);
+          delta = solver.solve(r);
+          slope = -grad.dot(delta);
+        }
+        // Backtracking (Armijo, c1 = 1e-4, round-off of Φ as slack); when no fraction of the
+        // step lowers Φ the full step is taken, as before, and the residual test decides.
+        double step_length = 1.0, phi_t = phi;
+        bool accepted = false;
+        if (slope < 0.0) {
+          for (int halving = 0; halving <= 30; ++halving, step_length *= 0.5) {
+            const Eigen::VectorXd yt = y - step_length * delta;
+            phi_t = potential(yt, fem.energy(full(u0 + yt)));
+            if (std::isfinite(phi_t) &&
+                phi_t - phi <=
+                    1e-4 * step_length * slope + 1e-13 * (std::abs(phi) + std::abs(phi_t))) {
+              accepted = true;
+              break;
+            }
+          }
+        }
+        if (!accepted) {
+          step_length = 1.0;
+          phi_t = potential(y - delta, fem.energy(full(u0 + y - delta)));
+        }
+        y -= step_length * delta;
+        phi = phi_t;
+        u = u0 + y;
         ++it;
+        stats.line_search_steps += step_length < 1.0;
         check_finite(u, step, t);
-        if (delta.norm() <= 1e-15 * u.norm()) {  // converged to round-off
-          const Eigen::VectorXd du2 = u - u0;
-          a = c.a1 * du2 - c.a2 * v0 - c.a3 * a0;
-          v = c.a4 * du2 + c.a5 * v0 + c.a6 * a0;
+        if (step_length * delta.norm() <= 1e-15 * u.norm()) {  // converged to round-off
+          a = c.a1 * y - c.a2 * v0 - c.a3 * a0;
+          v = c.a4 * y + e;
           break;
         }
       }

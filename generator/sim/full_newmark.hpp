@@ -19,7 +19,8 @@ struct FullSimStats {
   long newton_iterations = 0;     // in total
   int max_newton_iterations = 0;  // in one step
   double max_relative_residual = 0.0;
-  double seconds = 0.0;  // wall time of the stepping alone
+  long line_search_steps = 0;  // Newton updates the line search shortened
+  double seconds = 0.0;        // wall time of the stepping alone
 };
 
 struct FullSimOptions {

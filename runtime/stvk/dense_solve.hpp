@@ -24,24 +24,26 @@ class DenseSpdSolve {
   // Solves A x = b in place of b. Returns false when even the fallback fails (singular matrix).
   bool solve(const Matrix& A, Vector& b, bool& used_fallback) {
     used_fallback = false;
-    if constexpr (kSmall) {
-      if (small_.factor(A)) {
-        small_.solve_in_place(b.data());
-        return true;
-      }
-    } else {
-      llt_.compute(A);
-      if (llt_.info() == Eigen::Success) {
-        llt_.solveInPlace(b);
-        return true;
-      }
-    }
+    if (solve_if_spd(A, b)) return true;
     used_fallback = true;
     ldlt_.compute(A);
     if (ldlt_.info() != Eigen::Success) return false;
     x_ = ldlt_.solve(b);
     b = x_;
     return b.allFinite();
+  }
+
+  // The SPD path alone: false (b untouched) when A is not positive definite.
+  bool solve_if_spd(const Matrix& A, Vector& b) {
+    if constexpr (kSmall) {
+      if (!small_.factor(A)) return false;
+      small_.solve_in_place(b.data());
+    } else {
+      llt_.compute(A);
+      if (llt_.info() != Eigen::Success) return false;
+      llt_.solveInPlace(b);
+    }
+    return true;
   }
 
  private:

@@ -77,10 +77,12 @@ template <class M>
 concept ExplicitModel = ReducedModel<M> &&(mass_is_identity<M>() || HasMass<M>);
 
 // The steppers, declared without Eigen so that a model header can name its stepper
-// (Model::Stepper) without including it; an app includes stvk/newmark.hpp or
+// (Model::Stepper) without including it; an app includes stvk/safe_newmark.hpp, stvk/newmark.hpp or
 // stvk/central_difference.hpp (a generated <name>.hpp does) to use them.
 template <class Model>
 class NewmarkStepper;
+template <class Model>
+class SafeNewmarkStepper;
 template <class Model>
 class CentralDifferenceStepper;
 

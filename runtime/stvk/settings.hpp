@@ -2,6 +2,14 @@
 // Time-stepping settings a generated model carries from its scene; an app may override them.
 namespace stvk {
 
+// What SafeNewmarkStepper does when a step fails its check (Φ could not be decreased, or the
+// energy of the new state is above energy_tolerance × the budget) within newton_iterations.
+enum class OnFailure {
+  keep,     // return Status::over_budget and keep the last good state (time does not advance)
+  retry,    // redo the step with up to retry_iterations Newton iterations
+  substep,  // retry, then split the step into 2, 4, … up to max_substeps substeps
+};
+
 template <typename Scalar>
 struct Settings {
   Scalar dt = Scalar(1e-3);
@@ -13,6 +21,12 @@ struct Settings {
   // A step is reported as diverged when the total energy exceeds this factor times the energy
   // budget: the initial energy plus the work the loads have done (summed in absolute value).
   Scalar divergence_factor = Scalar(10);
+  // SafeNewmarkStepper's check of the state it returns: energy at most energy_tolerance × the
+  // budget: the bound docs/stability.md counts silent failures against.
+  Scalar energy_tolerance = Scalar(1.5);
+  OnFailure on_failure = OnFailure::substep;
+  int retry_iterations = 10;  // Newton iterations in all when a failed step is retried
+  int max_substeps = 8;       // a power of two: the finest split of a failed step
 };
 
 }  // namespace stvk

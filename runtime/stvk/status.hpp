@@ -5,8 +5,13 @@ namespace stvk {
 enum class Status {
   ok,        // the step completed with the SPD solve (LDLᵀ without pivoting for small r,
              // Cholesky above)
-  fallback,  // the system matrix was not positive definite; the step used the pivoted LDLᵀ fallback
-  diverged,  // non-finite state or energy blow-up: the state was reset to the last good one
+  fallback,  // the system matrix was not positive definite; the step used the fallback solve
+             // (pivoted LDLᵀ in NewmarkStepper, LDLᵀ with modified pivots in SafeNewmarkStepper)
+  diverged,     // non-finite state or energy blow-up: the state was reset to the last good one
+  over_budget,  // SafeNewmarkStepper only: the step's check failed within its budget of Newton
+                // iterations. With Settings::on_failure = keep the state is the last good one and
+                // time did not advance; with retry or substep the state is the one the extra work
+                // produced, and it passed the check
 };
 
 constexpr const char* to_string(Status s) {
@@ -17,6 +22,8 @@ constexpr const char* to_string(Status s) {
       return "fallback";
     case Status::diverged:
       return "diverged";
+    case Status::over_budget:
+      return "over budget";
   }
   return "?";
 }

@@ -89,6 +89,8 @@ class StepperState {
   // Total energy ½ q̇ᵀ M q̇ + W(q) of the state, as of its last force evaluation.
   Scalar energy() const { return energy_; }
   int fallback_count() const { return fallbacks_; }
+  // The energy budget: the initial energy plus the loads' work so far, in absolute value.
+  Scalar budget() const { return budget_; }
   const Settings<Scalar>& settings() const { return settings_; }
 
   // Checks the current state's energy now (one force evaluation). The implicit stepper checks a
@@ -155,9 +157,12 @@ class StepperState {
   // the displacement, or the power at the new velocity over the step where that is larger (a load
   // applied at rest has moved nothing yet after one explicit step but has given it speed).
   void add_work(const Vector& load_before, const Vector& dq) {
+    budget_ += work(load_before, dq, settings_.dt);
+  }
+  Scalar work(const Vector& load_before, const Vector& dq, Scalar dt) const {
     const Scalar trapezoid = std::abs(Scalar(0.5) * (load_before + load_).dot(dq));
-    const Scalar power = std::abs(load_.dot(v_)) * settings_.dt;
-    budget_ += trapezoid > power ? trapezoid : power;
+    const Scalar power = std::abs(load_.dot(v_)) * dt;
+    return trapezoid > power ? trapezoid : power;
   }
 
   Model model_;

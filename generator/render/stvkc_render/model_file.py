@@ -63,6 +63,10 @@ class Model:
     beta: float
     gamma: float
     newton_iterations: int
+    on_failure: str
+    retry_iterations: int
+    max_substeps: int
+    energy_tolerance: float
     scalar: str
     form: str
     embed_mesh: bool
@@ -260,6 +264,15 @@ def load(path):
     beta = _number(path, integ, "beta", "integrator.", lambda v: 0 <= v <= 0.5, " in [0, 0.5]")
     gamma = _number(path, integ, "gamma", "integrator.", lambda v: v > 0, " > 0")
     newton = _int(path, integ, "newton_iterations", "integrator.", lo=1)
+    # The safe step's budget: absent from model files written before it (defaults then).
+    on_failure = (_choice(path, integ, "on_failure", ("keep", "retry", "substep"), "integrator.")
+                  if "on_failure" in integ else "substep")
+    retry = (_int(path, integ, "retry_iterations", "integrator.", lo=1)
+             if "retry_iterations" in integ else 10)
+    substeps = (_int(path, integ, "max_substeps", "integrator.", lo=1, hi=1 << 20)
+                if "max_substeps" in integ else 8)
+    energy_tol = (_number(path, integ, "energy_tolerance", "integrator.", lambda v: v >= 1,
+                          " >= 1") if "energy_tolerance" in integ else 1.5)
     codegen = _get(path, h, "codegen", (dict,))
     scalar = _choice(path, codegen, "scalar", ("double", "float"), "codegen.")
     form = _choice(path, codegen, "form", ("auto", "unrolled", "table"), "codegen.")
@@ -340,7 +353,9 @@ def load(path):
 
     model = Model(path=path, name=name, dim=dim, r=r, scene=scene, mass_identity=mass_identity,
                   damping_mass=damping_mass, damping_stiffness=damping_stiffness, dt=dt,
-                  steps=steps, beta=beta, gamma=gamma, newton_iterations=newton, scalar=scalar,
+                  steps=steps, beta=beta, gamma=gamma, newton_iterations=newton,
+                  on_failure=on_failure, retry_iterations=retry, max_substeps=substeps,
+                  energy_tolerance=energy_tol, scalar=scalar,
                   form=form, embed_mesh=embed_mesh, basis=basis, provenance=provenance, K0=K0,
                   C3=C3, C4=C4, M=M, loads=loads, num_vertices=num_vertices,
                   num_elements=num_elements)

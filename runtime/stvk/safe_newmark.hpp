@@ -1,0 +1,249 @@
+#pragma once
+// Implicit Newmark as a minimization: for β > 0 the step's equation M a + D v + f(q) = f_ext is
+// the stationarity of the incremental potential, in y = q − q_n,
+//   Φ(y) = ½ c yᵀ M y − yᵀ M b + W(q_n + y) − f_extᵀ y + β_K (½ a4 yᵀ K_n y + yᵀ K_n e),
+// with c = a1 + α a4, e = a5 v_n + a6 a_n (v = a4 y + e) and b = a2 v_n + a3 a_n − α e (the
+// Newmark predictor and the mass damping folded in). Stiffness damping uses K(q_n): the same
+// linearization as NewmarkStepper's first iteration, and a potential for every iterate.
+// Each Newton iteration solves with the tangent cM + K(q) + β_K a4 K_n, made positive definite by
+// ModifiedLdlt where it is not, and backtracks until Φ falls (Armijo); the energy of the state the
+// step returns is checked against Settings::energy_tolerance × the budget before it is handed
+// out. The force and stiffness evaluated at the accepted state are kept for the next step's first
+// iteration, so one accepted iteration costs one evaluation and one solve, as NewmarkStepper's.
+// A failed check is handled as Settings::on_failure says. Nothing allocates in any path for a
+// fixed-size model.
+#include <Eigen/Core>
+#include <cmath>
+#include <limits>
+
+#include "stvk/dense_solve.hpp"
+#include "stvk/modified_ldlt.hpp"
+#include "stvk/newmark_coefficients.hpp"
+#include "stvk/stepper_state.hpp"
+
+namespace stvk {
+
+template <class Model>
+class SafeNewmarkStepper : public detail::StepperState<Model> {
+  static_assert(ImplicitModel<Model>,
+                "SafeNewmarkStepper needs internal_force_and_stiffness (stvk/model_contract.hpp)");
+  using Base = detail::StepperState<Model>;
+
+ public:
+  using Scalar = typename Model::Scalar;
+  using typename Base::Matrix;
+  using typename Base::Vector;
+
+  // Halvings of the Newton step before an iteration gives up: 2⁻⁸ of a Newton step that still
+  // raises Φ means the tangent is far from the potential's curvature, and more work is due.
+  static constexpr int kMaxHalvings = 8;
+
+  SafeNewmarkStepper() : SafeNewmarkStepper(Model{}) {}
+  explicit SafeNewmarkStepper(Model model) : SafeNewmarkStepper(model, model.settings()) {}
+  SafeNewmarkStepper(Model model, const Settings<Scalar>& s)
+      : Base(std::move(model), s),
+        q0_(this->n_),
+        v0_(this->n_),
+        a0_(this->n_),
+        load0_(this->n_),
+        step_load_(this->n_),
+        y_(this->n_),
+        g_(this->n_),
+        d_(this->n_),
+        e_(this->n_),
+        b_(this->n_),
+        Kde_(this->n_),
+        tmp_(this->n_),
+        K_(this->n_, this->n_),
+        Kd_(this->n_, this->n_),
+        A_(this->n_, this->n_),
+        solver_(this->n_),
+        modified_(this->n_) {}
+
+  void reset() { reset_to(nullptr, nullptr); }
+  void reset_to(const Scalar* q, const Scalar* v) {
+    Base::reset_to(q, v);
+    cached_ = false;
+    steps_ = iterations_ = evaluations_ = over_budget_ = 0;
+  }
+
+  // One step of dt with the loads at the new time. The state after it always passed the check;
+  // on divergence it is the last good one and every further step reports diverged until reset().
+  Status step() {
+    if (this->diverged_) return Status::diverged;
+    const Settings<Scalar>& s = this->settings_;
+    this->save_good();
+    step_load_ = this->load_;
+    step_budget_ = this->budget_;
+    step_energy_ = this->energy_;
+    ++steps_;
+    bool fallback = false;
+    const auto done = [&](Status status) {
+      if (fallback) ++this->fallbacks_;
+      return status;
+    };
+    if (attempt(s.dt, s.newton_iterations, fallback))
+      return done(fallback ? Status::fallback : Status::ok);
+    ++over_budget_;
+    restore();
+    if (s.on_failure == OnFailure::keep) return done(Status::over_budget);
+    if (attempt(s.dt, s.retry_iterations, fallback)) return done(Status::over_budget);
+    if (s.on_failure == OnFailure::substep) {
+      for (int m = 2; m <= s.max_substeps; m *= 2) {
+        restore();
+        bool all = true;
+        for (int i = 0; i < m && all; ++i)
+          all = attempt(s.dt / Scalar(m), s.retry_iterations, fallback);
+        if (all) return done(Status::over_budget);
+      }
+    }
+    restore();
+    done(Status::diverged);
+    return this->diverge();
+  }
+
+  // Work done, for the mean cost per step: steps taken, Newton iterations (each one solve) and
+  // force-and-stiffness evaluations (one per line-search trial) since the last reset, and the
+  // steps that needed more than the budget.
+  long steps_taken() const { return steps_; }
+  long newton_iterations_used() const { return iterations_; }
+  long evaluations_used() const { return evaluations_; }
+  long over_budget_count() const { return over_budget_; }
+
+ private:
+  void evaluate() {
+    this->model_.internal_force_and_stiffness(this->q_.data(), this->f_.data(), K_.data(), &W_);
+    ++evaluations_;
+  }
+
+  // Back to the state at the start of the step (the last good one), with its loads and budget.
+  void restore() {
+    this->q_ = this->good_q_;
+    this->v_ = this->good_v_;
+    this->a_ = this->good_a_;
+    this->time_ = this->good_time_;
+    this->load_ = step_load_;
+    this->budget_ = step_budget_;
+    this->energy_ = step_energy_;
+    cached_ = false;
+  }
+
+  // Φ(y) with W = W(q_n + y), and the size of its terms (the scale of its round-off in `mag`).
+  Scalar potential(const Vector& y, Scalar W, Scalar c, Scalar betaK, Scalar a4, Scalar& mag) {
+    Scalar inertia, linear;
+    if constexpr (mass_is_identity<Model>()) {
+      inertia = Scalar(0.5) * c * y.squaredNorm();
+      linear = -y.dot(b_);
+    } else {
+      tmp_.noalias() = this->mass_ * y;
+      inertia = Scalar(0.5) * c * y.dot(tmp_);
+      linear = -tmp_.dot(b_);
+    }
+    const Scalar load = -this->load_.dot(y);
+    Scalar damping = 0;
+    if (betaK != Scalar(0)) {
+      tmp_.noalias() = Kd_ * y;
+      damping = betaK * (Scalar(0.5) * a4 * y.dot(tmp_) + y.dot(Kde_));
+    }
+    mag = std::abs(inertia) + std::abs(linear) + std::abs(W) + std::abs(load) + std::abs(damping);
+    return inertia + linear + W + load + damping;
+  }
+
+  // One Newmark step of h from the current state with at most `iterations` Newton iterations.
+  // True: the state was advanced and passed the check. False: the state is unusable (restore()).
+  bool attempt(Scalar h, int iterations, bool& fallback) {
+    const Settings<Scalar>& s = this->settings_;
+    constexpr Scalar eps = std::numeric_limits<Scalar>::epsilon();
+    const auto c = NewmarkCoefficients<Scalar>::make(h, s.beta, s.gamma);
+    const Scalar alpha = s.damping_mass, betaK = s.damping_stiffness;
+    const Scalar cm = c.a1 + alpha * c.a4;
+    q0_ = this->q_;
+    v0_ = this->v_;
+    a0_ = this->a_;
+    load0_ = this->load_;
+    this->loads_at(this->time_ + h);
+    if (!cached_) evaluate();
+    cached_ = false;
+    e_ = c.a5 * v0_ + c.a6 * a0_;
+    b_ = c.a2 * v0_ + c.a3 * a0_ - alpha * e_;
+    if (betaK != Scalar(0)) {
+      Kd_ = K_;
+      Kde_.noalias() = Kd_ * e_;
+    }
+    y_.setZero();
+    Scalar mag = 0;
+    Scalar phi = potential(y_, W_, cm, betaK, c.a4, mag);
+    for (int it = 0; it < iterations; ++it) {
+      // Gradient of Φ (the Newmark residual) and the tangent.
+      if constexpr (mass_is_identity<Model>()) {
+        g_ = cm * y_ - b_ + this->f_ - this->load_;
+        A_ = K_;
+        A_.diagonal().array() += cm;
+      } else {
+        g_.noalias() = this->mass_ * (cm * y_ - b_);
+        g_ += this->f_ - this->load_;
+        A_ = cm * this->mass_ + K_;
+      }
+      if (betaK != Scalar(0)) {
+        g_.noalias() += betaK * c.a4 * (Kd_ * y_);
+        g_ += betaK * Kde_;
+        A_ += (betaK * c.a4) * Kd_;
+      }
+      d_ = -g_;
+      if (!solver_.solve_if_spd(A_, d_)) {
+        d_ = -g_;
+        modified_.factor(A_);
+        modified_.solve_in_place(d_);
+        fallback = true;
+      }
+      ++iterations_;
+      const Scalar slope = g_.dot(d_);  // −(Newton decrement)²
+      if (!std::isfinite(slope) || slope > Scalar(0)) return false;
+      if (-slope <= Scalar(16) * eps * mag) break;  // stationary to round-off: nothing to gain
+      // Backtracking: d_ holds t times the Newton step.
+      Scalar t = 1, phi_t = 0, mag_t = 0;
+      for (int halving = 0;; ++halving) {
+        this->q_ = q0_ + y_ + d_;
+        evaluate();
+        tmp_ = y_ + d_;
+        phi_t = potential(tmp_, W_, cm, betaK, c.a4, mag_t);
+        // Armijo with c1 = 1e-4, and the round-off of Φ's terms as slack, so that a converged
+        // iterate is not rejected for noise.
+        if (std::isfinite(phi_t) &&
+            phi_t - phi <= Scalar(1e-4) * t * slope + Scalar(16) * eps * (mag + mag_t))
+          break;
+        if (halving == kMaxHalvings) return false;
+        t *= Scalar(0.5);
+        d_ *= Scalar(0.5);
+      }
+      y_ += d_;
+      phi = phi_t;
+      mag = mag_t;
+      // Converged when the next update is round-off (no test needed after the last iteration).
+      if (it + 1 < iterations && d_.norm() <= std::sqrt(eps) * this->q_.norm()) break;
+    }
+    this->q_ = q0_ + y_;
+    this->a_ = c.a1 * y_ - c.a2 * v0_ - c.a3 * a0_;
+    this->v_ = c.a4 * y_ + e_;
+    if (!this->q_.allFinite() || !this->v_.allFinite()) return false;
+    // The check of the state about to be returned: its energy against the budget with this
+    // step's work in it.
+    const Scalar budget = this->budget_ + this->work(load0_, y_, h);
+    this->energy_ = W_ + this->kinetic();
+    if (!(this->energy_ <= s.energy_tolerance * budget + Scalar(1e-30))) return false;
+    this->budget_ = budget;
+    this->time_ += h;
+    cached_ = true;
+    return true;
+  }
+
+  Vector q0_, v0_, a0_, load0_, step_load_, y_, g_, d_, e_, b_, Kde_, tmp_;
+  Matrix K_, Kd_, A_;
+  DenseSpdSolve<Scalar, Base::R> solver_;
+  ModifiedLdlt<Scalar, Base::R> modified_;
+  Scalar W_ = 0, step_budget_ = 0, step_energy_ = 0;
+  bool cached_ = false;  // f_, K_ and W_ are those of q_
+  long steps_ = 0, iterations_ = 0, evaluations_ = 0, over_budget_ = 0;
+};
+
+}  // namespace stvk
