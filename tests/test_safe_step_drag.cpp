@@ -2,8 +2,9 @@
 // again and again. A strong point force at the tip vertex, switched on and off (and turned) at
 // random steps for 10,000 steps, on the reduced cantilever at r = 10 and 30, float and double,
 // stepped by SafeNewmarkStepper with the example scene's settings but a frame of dt = 1e-2 (one
-// Newton iteration, Rayleigh α = 0.2 /s, β = 1e-4 s): every state it returns is finite, its energy is
-// within the budget, and no step says ok (or fallback) about a state that fails the check.
+// Newton iteration, Rayleigh α = 0.2 /s, β = 1e-4 s): every state it returns is finite, its
+// energy is within the budget, and no step says ok (or fallback) about a state that fails the
+// check.
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>

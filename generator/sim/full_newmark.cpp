@@ -128,45 +128,45 @@ FullSimStats simulate_full(const StvkFem<2>& fem, const std::vector<NodalLoad>& 
         combine(A, c.a1 + alpha * c.a4, M, 1.0 + betaK * c.a4, K);
         factorize(solver, A, step, t);
         Eigen::VectorXd delta = solver.solve(r);
-        // Φ's gradient differs from the residual only by the damping's K(u) − K_n.
-        Eigen::VectorXd grad = r;
-        if (betaK != 0.0) grad += betaK * (Kn * v - K * v);
-        double slope = -grad.dot(delta);
         // An indefinite tangent (an element collapsing) can point uphill: shift it by the mass
-        // until the direction descends.
-        for (double shift = cm; !(slope < 0.0) && shift < 1e12 * cm; shift *= 8.0) {
+        // until rᵀA⁻¹r > 0.
+        for (double shift = cm; !(r.dot(delta) > 0.0) && shift < 1e12 * cm; shift *= 8.0) {
           combine(A, c.a1 + alpha * c.a4 + shift, M, 1.0 + betaK * c.a4, K);
           factorize(solver, A, step, t);
           delta = solver.solve(r);
-          slope = -grad.dot(delta);
         }
-        // Backtracking (Armijo, c1 = 1e-4, round-off of Φ as slack); when no fraction of the
-        // step lowers Φ the full step is taken, as before, and the residual test decides.
-        double step_length = 1.0, phi_t = phi;
+        // Φ's gradient differs from the residual only by the damping's K(u) − K_n.
+        Eigen::VectorXd grad = r;
+        if (betaK != 0.0) grad += betaK * (Kn * v - K * v);
+        const double slope = -grad.dot(delta);
+        // Backtracking (Armijo, c1 = 1e-4, round-off of Φ as slack), down to 2⁻¹⁰ of the step;
+        // where no such fraction lowers Φ, or the damping's K(u) − K_n makes the Newton step no
+        // descent of Φ, the full step is taken, as before, and the residual test decides.
+        double step_length = 1.0;
         bool accepted = false;
         if (slope < 0.0) {
-          for (int halving = 0; halving <= 30; ++halving, step_length *= 0.5) {
+          for (int halving = 0; halving <= 10; ++halving, step_length *= 0.5) {
             const Eigen::VectorXd yt = y - step_length * delta;
-            phi_t = potential(yt, fem.energy(full(u0 + yt)));
+            const double phi_t = potential(yt, fem.energy(full(u0 + yt)));
             if (std::isfinite(phi_t) &&
                 phi_t - phi <=
                     1e-4 * step_length * slope + 1e-13 * (std::abs(phi) + std::abs(phi_t))) {
               accepted = true;
+              phi = phi_t;
               break;
             }
           }
         }
         if (!accepted) {
           step_length = 1.0;
-          phi_t = potential(y - delta, fem.energy(full(u0 + y - delta)));
+          phi = potential(y - delta, fem.energy(full(u0 + y - delta)));
         }
         y -= step_length * delta;
-        phi = phi_t;
         u = u0 + y;
         ++it;
         stats.line_search_steps += step_length < 1.0;
         check_finite(u, step, t);
-        if (step_length * delta.norm() <= 1e-15 * u.norm()) {  // converged to round-off
+        if (step_length == 1.0 && delta.norm() <= 1e-15 * u.norm()) {  // converged to round-off
           a = c.a1 * y - c.a2 * v0 - c.a3 * a0;
           v = c.a4 * y + e;
           break;

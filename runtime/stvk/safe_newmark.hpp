@@ -53,6 +53,7 @@ class SafeNewmarkStepper : public detail::StepperState<Model> {
         e_(this->n_),
         b_(this->n_),
         Kde_(this->n_),
+        trial_(this->n_),
         tmp_(this->n_),
         K_(this->n_, this->n_),
         Kd_(this->n_, this->n_),
@@ -129,6 +130,7 @@ class SafeNewmarkStepper : public detail::StepperState<Model> {
   }
 
   // Φ(y) with W = W(q_n + y), and the size of its terms (the scale of its round-off in `mag`).
+  // y must not be tmp_, the scratch it uses.
   Scalar potential(const Vector& y, Scalar W, Scalar c, Scalar betaK, Scalar a4, Scalar& mag) {
     Scalar inertia, linear;
     if constexpr (mass_is_identity<Model>()) {
@@ -205,8 +207,8 @@ class SafeNewmarkStepper : public detail::StepperState<Model> {
       for (int halving = 0;; ++halving) {
         this->q_ = q0_ + y_ + d_;
         evaluate();
-        tmp_ = y_ + d_;
-        phi_t = potential(tmp_, W_, cm, betaK, c.a4, mag_t);
+        trial_ = y_ + d_;
+        phi_t = potential(trial_, W_, cm, betaK, c.a4, mag_t);
         // Armijo with c1 = 1e-4, and the round-off of Φ's terms as slack, so that a converged
         // iterate is not rejected for noise.
         if (std::isfinite(phi_t) &&
@@ -237,7 +239,7 @@ class SafeNewmarkStepper : public detail::StepperState<Model> {
     return true;
   }
 
-  Vector q0_, v0_, a0_, load0_, step_load_, y_, g_, d_, e_, b_, Kde_, tmp_;
+  Vector q0_, v0_, a0_, load0_, step_load_, y_, g_, d_, e_, b_, Kde_, trial_, tmp_;
   Matrix K_, Kd_, A_;
   DenseSpdSolve<Scalar, Base::R> solver_;
   ModifiedLdlt<Scalar, Base::R> modified_;
