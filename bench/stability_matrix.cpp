@@ -797,19 +797,24 @@ int main(int argc, char** argv) {
         "search. *stable*: finite, bounded and not diverged (as above). *flagged*: some step "
         "returned `diverged` or `over budget`. *silent*: not flagged, yet the energy of a "
         "returned state exceeded 1.5 × the budget (*energy*) or the error against the full run "
-        "exceeded 0.5 (*error*). *unstable, full fine*: not stable while the full reference "
-        "converged without inverting an element. *Newton/step* and *µs/step*: the mean over the "
+        "exceeded 0.5 (*error*), the latter split by whether the full run inverted an element "
+        "(where the {}-vector basis cannot follow the collapse: the reduced run is stable and "
+        "wrong, which no check of the reduced step can see). *unstable, full fine*: not stable "
+        "while the full reference converged without inverting an element. *Newton/step* and "
+        "*µs/step*: the mean over the "
         "cells' steps (µs of the `ReferenceModel` evaluator, r = {}, on a loaded machine: "
         "relative, not absolute, cost).\n\n",
         stvk::Settings<double>{}.retry_iterations, stvk::Settings<double>{}.max_substeps,
-        kBasisSize);
+        kBasisSize, kBasisSize);
     {
-      add("| scheme | cells | stable | flagged | silent (energy) | silent (error) | unstable, "
-          "full fine | Newton/step | µs/step |\n");
-      add("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
+      add("| scheme | cells | stable | flagged | silent (energy) | silent (error), full "
+          "inverted | silent (error), full fine | unstable, full fine | Newton/step | µs/step "
+          "|\n");
+      add("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
       int per_scheme = 0;
       for (Scheme sc : kAllSchemes) {
-        int total = 0, stable = 0, flagged = 0, s_energy = 0, s_error = 0, unstable_full_fine = 0;
+        int total = 0, stable = 0, flagged = 0, s_energy = 0, s_error_inv = 0, s_error = 0,
+            unstable_full_fine = 0;
         double iters = 0, seconds = 0;
         long steps = 0;
         for (const Cell& c : cells) {
@@ -818,31 +823,35 @@ int main(int argc, char** argv) {
           stable += c.stable();
           flagged += c.red.flagged;
           s_energy += c.silent_energy();
-          s_error += c.silent_error() && !c.silent_energy();
+          const bool error_only = c.silent_error() && !c.silent_energy();
+          s_error_inv += error_only && c.full.inverted();
+          s_error += error_only && !c.full.inverted();
           unstable_full_fine += !c.stable() && c.full_fine();
           iters += c.red.newton_iterations;
           seconds += c.red.seconds;
           steps += c.red.steps_done;
         }
         per_scheme = total;
-        add("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", scheme_name(sc), total, stable,
-            flagged, s_energy, s_error, unstable_full_fine,
+        add("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", scheme_name(sc), total, stable,
+            flagged, s_energy, s_error_inv, s_error, unstable_full_fine,
             is_explicit(sc) ? std::string("—") : num(iters / std::max<long>(1, steps), 3),
             num(1e6 * seconds / std::max<long>(1, steps), 3));
       }
       add("\n");
       md.replace(md.find("@CELLS_PER_SCHEME@"), 18, std::to_string(per_scheme));
-      // The safe step's silent failures one by one (the goal is none).
+      // The safe step's silent failures where the full run stayed upright, one by one.
       std::string list;
       for (const Cell& c : cells)
-        if (is_safe(c.scheme) && c.silent())
-          list += fmt::format("{} dt = {} s = {} {}: E/budget {}, error {}, full {}{}; ",
+        if (is_safe(c.scheme) && c.silent() && !c.full.inverted())
+          list += fmt::format("{} dt = {} s = {} {} (dt·ω1 {}): E/budget {}, error {}; ",
                               mat_name(*c.mat), sci(c.dt, 0), num(c.level), scheme_short(c.scheme),
-                              num(c.red.max_energy_ratio), sci(c.error), full_status(c.full),
-                              c.full.inverted() ? " (inverted)" : "");
+                              num(c.dt * 2 * std::numbers::pi * c.mat->f1_hz, 2),
+                              num(c.red.max_energy_ratio), sci(c.error));
       if (!list.empty()) {
         list.resize(list.size() - 2);
-        add("Silent failures of the safe step: {}.\n\n", list);
+        add("Silent failures of the safe step where the full run did not invert an element: "
+            "{}.\n\n",
+            list);
       }
       std::string unstable;
       for (const Cell& c : cells)

@@ -174,6 +174,28 @@ TEST(FullSim, DampedRunSettlesToTheStaticSolution) {
   EXPECT_GT((traj[40] - st.u).norm() / st.u.norm(), 0.1);
 }
 
+// The stability matrix's cell E = 1e7, ν = 0.3, dt = 1e-3 under a sudden tip load of level
+// s = 0.5 (P = s E I / (L h/2) = 83 N, 83 kPa on the 0.1 m × 0.01 m face): the clamp's fibres
+// collapse past StVK's softening point, and plain Newton stopped with "did not converge" at step
+// 216 (docs/stability.md before issue 16). With the line search on the incremental potential the
+// run goes on; measured: it completes all 300 steps, some updates shortened.
+TEST(FullSim, LineSearchCarriesNewtonThroughTheCollapse) {
+  Scene s = beam_scene();
+  const double inertia = kThickness * kHeight * kHeight * kHeight / 12.0;
+  const double P = 0.5 * 1e7 * inertia / (kLength * 0.5 * kHeight);
+  s.loads.push_back(tip_traction(-P / (kHeight * kThickness)));
+  s.integrator.dt = 1e-3;
+  s.integrator.steps = 300;
+  const Problem p = make_problem(s);
+  FullSimOptions o;
+  o.progress = false;
+  FullSimStats stats;
+  EXPECT_NO_THROW(stats = simulate_full(
+                      *p.fem, p.loads, p.scene, [](int, double, const auto&) {}, o));
+  EXPECT_EQ(stats.steps, 300);
+  EXPECT_GT(stats.line_search_steps, 0);
+}
+
 // Runs the scene's loads with the integrator at dt for `steps` steps, implicit and explicit, and
 // returns max |u_implicit − u_explicit| / max |u_implicit| over the run.
 double explicit_vs_implicit(const Scene& scene, double dt, int steps) {
