@@ -792,7 +792,9 @@ int main(int argc, char** argv) {
         "potential Φ with a backtracking line search, a modified LDLᵀ where the tangent is "
         "indefinite, and the energy check on the state it returns), its budget 1 or 5 Newton "
         "iterations per step and the default policy on a failed check (retry with up to {} "
-        "iterations, then 2, 4, … {} substeps), beside today's `NewmarkStepper` with 1 or 5 "
+        "iterations, then 2, 4, … {} substeps, then the step without the residual test; "
+        "the residual test asks Newton to bring the residual to {} of the step's initial one), "
+        "beside today's `NewmarkStepper` with 1 or 5 "
         "iterations. The full-space reference now globalizes its Newton with the same line "
         "search. *stable*: finite, bounded and not diverged (as above). *flagged*: some step "
         "returned `diverged` or `over budget`. *silent*: not flagged, yet the energy of a "
@@ -805,7 +807,7 @@ int main(int argc, char** argv) {
         "cells' steps (µs of the `ReferenceModel` evaluator, r = {}, on a loaded machine: "
         "relative, not absolute, cost).\n\n",
         stvk::Settings<double>{}.retry_iterations, stvk::Settings<double>{}.max_substeps,
-        kBasisSize, kBasisSize);
+        stvk::Settings<double>{}.max_residual_ratio, kBasisSize, kBasisSize);
     {
       add("| scheme | cells | stable | flagged | silent (energy) | silent (error), full "
           "inverted | silent (error), full fine | unstable, full fine | Newton/step | µs/step "

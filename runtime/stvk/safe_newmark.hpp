@@ -98,6 +98,15 @@ class SafeNewmarkStepper : public detail::StepperState<Model> {
         if (all) return done(Status::over_budget);
       }
     }
+    // Last resort: the retried step, then the budgeted one, without the residual test. Their
+    // state is finite and passes the energy check; Newton only did not get as close to Φ's
+    // minimum as asked, and the status says so. The budgeted step comes second: at large dt·ω
+    // its unconverged iterate dissipates where the converged trapezoidal step can gain energy
+    // through the undamped stiff modes (docs/stability.md).
+    for (int iterations : {s.retry_iterations, s.newton_iterations}) {
+      restore();
+      if (attempt(s.dt, iterations, fallback, false)) return done(Status::over_budget);
+    }
     restore();
     done(Status::diverged);
     return this->diverge();
@@ -153,7 +162,7 @@ class SafeNewmarkStepper : public detail::StepperState<Model> {
 
   // One Newmark step of h from the current state with at most `iterations` Newton iterations.
   // True: the state was advanced and passed the check. False: the state is unusable (restore()).
-  bool attempt(Scalar h, int iterations, bool& fallback) {
+  bool attempt(Scalar h, int iterations, bool& fallback, bool test_residual = true) {
     const Settings<Scalar>& s = this->settings_;
     constexpr Scalar eps = std::numeric_limits<Scalar>::epsilon();
     const auto c = NewmarkCoefficients<Scalar>::make(h, s.beta, s.gamma);
@@ -173,8 +182,9 @@ class SafeNewmarkStepper : public detail::StepperState<Model> {
       Kde_.noalias() = Kd_ * e_;
     }
     y_.setZero();
-    Scalar mag = 0;
+    Scalar mag = 0, g0 = 0;
     Scalar phi = potential(y_, W_, cm, betaK, c.a4, mag);
+    bool converged = false;
     for (int it = 0; it < iterations; ++it) {
       // Gradient of Φ (the Newmark residual) and the tangent.
       if constexpr (mass_is_identity<Model>()) {
@@ -191,6 +201,7 @@ class SafeNewmarkStepper : public detail::StepperState<Model> {
         g_ += betaK * Kde_;
         A_ += (betaK * c.a4) * Kd_;
       }
+      if (it == 0) g0 = g_.norm();
       d_ = -g_;
       if (!solver_.solve_if_spd(A_, d_)) {
         d_ = -g_;
@@ -201,7 +212,10 @@ class SafeNewmarkStepper : public detail::StepperState<Model> {
       ++iterations_;
       const Scalar slope = g_.dot(d_);  // −(Newton decrement)²
       if (!std::isfinite(slope) || slope > Scalar(0)) return false;
-      if (-slope <= Scalar(16) * eps * mag) break;  // stationary to round-off: nothing to gain
+      if (-slope <= Scalar(16) * eps * mag) {  // stationary to round-off: nothing to gain
+        converged = true;
+        break;
+      }
       // Backtracking: d_ holds t times the Newton step.
       Scalar t = 1, phi_t = 0, mag_t = 0;
       for (int halving = 0;; ++halving) {
@@ -222,12 +236,31 @@ class SafeNewmarkStepper : public detail::StepperState<Model> {
       phi = phi_t;
       mag = mag_t;
       // Converged when the next update is round-off (no test needed after the last iteration).
-      if (it + 1 < iterations && d_.norm() <= std::sqrt(eps) * this->q_.norm()) break;
+      if (it + 1 < iterations && d_.norm() <= std::sqrt(eps) * this->q_.norm()) {
+        converged = true;
+        break;
+      }
     }
     this->q_ = q0_ + y_;
     this->a_ = c.a1 * y_ - c.a2 * v0_ - c.a3 * a0_;
     this->v_ = c.a4 * y_ + e_;
     if (!this->q_.allFinite() || !this->v_.allFinite()) return false;
+    // Newton within the budget must have contracted the residual (the gradient of Φ, from the
+    // force already evaluated at the new state): a step that ends far from Φ's minimum is not
+    // the Newmark step, however finite and low in energy (it dissipates or lags).
+    if (test_residual && !converged && s.max_residual_ratio > Scalar(0)) {
+      if constexpr (mass_is_identity<Model>()) {
+        g_ = cm * y_ - b_ + this->f_ - this->load_;
+      } else {
+        g_.noalias() = this->mass_ * (cm * y_ - b_);
+        g_ += this->f_ - this->load_;
+      }
+      if (betaK != Scalar(0)) {
+        g_.noalias() += betaK * c.a4 * (Kd_ * y_);
+        g_ += betaK * Kde_;
+      }
+      if (!(g_.norm() <= s.max_residual_ratio * g0)) return false;
+    }
     // The check of the state about to be returned: its energy against the budget with this
     // step's work in it.
     const Scalar budget = this->budget_ + this->work(load0_, y_, h);

@@ -2,8 +2,9 @@
 // Time-stepping settings a generated model carries from its scene; an app may override them.
 namespace stvk {
 
-// What SafeNewmarkStepper does when a step fails its check (Φ could not be decreased, or the
-// energy of the new state is above energy_tolerance × the budget) within newton_iterations.
+// What SafeNewmarkStepper does when a step fails its check (Φ could not be decreased, the
+// residual was not contracted to max_residual_ratio, or the energy of the new state is above
+// energy_tolerance × the budget) within newton_iterations.
 enum class OnFailure {
   keep,     // return Status::over_budget and keep the last good state (time does not advance)
   retry,    // redo the step with up to retry_iterations Newton iterations
@@ -24,6 +25,9 @@ struct Settings {
   // SafeNewmarkStepper's check of the state it returns: energy at most energy_tolerance × the
   // budget: the bound docs/stability.md counts silent failures against.
   Scalar energy_tolerance = Scalar(1.5);
+  // ... and its Newton iterations must have brought the residual down to this fraction of the
+  // step's initial residual (unless converged to round-off); 0 turns the test off.
+  Scalar max_residual_ratio = Scalar(0.1);
   OnFailure on_failure = OnFailure::substep;
   int retry_iterations = 10;  // Newton iterations in all when a failed step is retried
   int max_substeps = 8;       // a power of two: the finest split of a failed step

@@ -11,7 +11,8 @@ enum class Status {
   over_budget,  // SafeNewmarkStepper only: the step's check failed within its budget of Newton
                 // iterations. With Settings::on_failure = keep the state is the last good one and
                 // time did not advance; with retry or substep the state is the one the extra work
-                // produced, and it passed the check
+                // produced: finite and within the energy check (and the residual test, unless
+                // even the extra work could not meet it)
 };
 
 constexpr const char* to_string(Status s) {
