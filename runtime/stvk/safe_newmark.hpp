@@ -53,8 +53,11 @@ class SafeNewmarkStepper : public detail::StepperState<Model> {
         e_(this->n_),
         b_(this->n_),
         Kde_(this->n_),
+        Kdy_(this->n_),
+        Kdd_(this->n_),
         trial_(this->n_),
         tmp_(this->n_),
+        tmp2_(this->n_),
         K_(this->n_, this->n_),
         Kd_(this->n_, this->n_),
         A_(this->n_, this->n_),
@@ -138,9 +141,10 @@ class SafeNewmarkStepper : public detail::StepperState<Model> {
     cached_ = false;
   }
 
-  // Φ(y) with W = W(q_n + y), and the size of its terms (the scale of its round-off in `mag`).
-  // y must not be tmp_, the scratch it uses.
-  Scalar potential(const Vector& y, Scalar W, Scalar c, Scalar betaK, Scalar a4, Scalar& mag) {
+  // Φ(y) with W = W(q_n + y) and Kdy = K(q_n) y, and the size of its terms (the scale of its
+  // round-off in `mag`). y must not be tmp_, the scratch it uses.
+  Scalar potential(const Vector& y, Scalar W, const Vector& Kdy, Scalar c, Scalar betaK, Scalar a4,
+                   Scalar& mag) {
     Scalar inertia, linear;
     if constexpr (mass_is_identity<Model>()) {
       inertia = Scalar(0.5) * c * y.squaredNorm();
@@ -152,10 +156,7 @@ class SafeNewmarkStepper : public detail::StepperState<Model> {
     }
     const Scalar load = -this->load_.dot(y);
     Scalar damping = 0;
-    if (betaK != Scalar(0)) {
-      tmp_.noalias() = Kd_ * y;
-      damping = betaK * (Scalar(0.5) * a4 * y.dot(tmp_) + y.dot(Kde_));
-    }
+    if (betaK != Scalar(0)) damping = betaK * (Scalar(0.5) * a4 * y.dot(Kdy) + y.dot(Kde_));
     mag = std::abs(inertia) + std::abs(linear) + std::abs(W) + std::abs(load) + std::abs(damping);
     return inertia + linear + W + load + damping;
   }
@@ -177,13 +178,16 @@ class SafeNewmarkStepper : public detail::StepperState<Model> {
     cached_ = false;
     e_ = c.a5 * v0_ + c.a6 * a0_;
     b_ = c.a2 * v0_ + c.a3 * a0_ - alpha * e_;
+    // Stiffness damping: K(q_n) is K_ until the first trial evaluation overwrites it, so it is
+    // kept (in Kd_) only for iterations after the first; K(q_n)·y is tracked incrementally.
     if (betaK != Scalar(0)) {
-      Kd_ = K_;
-      Kde_.noalias() = Kd_ * e_;
+      if (iterations > 1) Kd_ = K_;
+      Kde_.noalias() = K_ * e_;
+      Kdy_.setZero();
     }
     y_.setZero();
     Scalar mag = 0, g0 = 0;
-    Scalar phi = potential(y_, W_, cm, betaK, c.a4, mag);
+    Scalar phi = potential(y_, W_, Kdy_, cm, betaK, c.a4, mag);
     bool converged = false;
     for (int it = 0; it < iterations; ++it) {
       // Gradient of Φ (the Newmark residual) and the tangent.
@@ -197,9 +201,8 @@ class SafeNewmarkStepper : public detail::StepperState<Model> {
         A_ = cm * this->mass_ + K_;
       }
       if (betaK != Scalar(0)) {
-        g_.noalias() += betaK * c.a4 * (Kd_ * y_);
-        g_ += betaK * Kde_;
-        A_ += (betaK * c.a4) * Kd_;
+        g_ += betaK * (c.a4 * Kdy_ + Kde_);
+        A_ += (betaK * c.a4) * (it == 0 ? K_ : Kd_);
       }
       if (it == 0) g0 = g_.norm();
       d_ = -g_;
@@ -216,13 +219,15 @@ class SafeNewmarkStepper : public detail::StepperState<Model> {
         converged = true;
         break;
       }
+      if (betaK != Scalar(0)) Kdd_.noalias() = (it == 0 ? K_ : Kd_) * d_;
       // Backtracking: d_ holds t times the Newton step.
       Scalar t = 1, phi_t = 0, mag_t = 0;
       for (int halving = 0;; ++halving) {
         this->q_ = q0_ + y_ + d_;
         evaluate();
         trial_ = y_ + d_;
-        phi_t = potential(trial_, W_, cm, betaK, c.a4, mag_t);
+        if (betaK != Scalar(0)) tmp2_ = Kdy_ + Kdd_;
+        phi_t = potential(trial_, W_, tmp2_, cm, betaK, c.a4, mag_t);
         // Armijo with c1 = 1e-4, and the round-off of Φ's terms as slack, so that a converged
         // iterate is not rejected for noise.
         if (std::isfinite(phi_t) &&
@@ -231,8 +236,10 @@ class SafeNewmarkStepper : public detail::StepperState<Model> {
         if (halving == kMaxHalvings) return false;
         t *= Scalar(0.5);
         d_ *= Scalar(0.5);
+        if (betaK != Scalar(0)) Kdd_ *= Scalar(0.5);
       }
       y_ += d_;
+      if (betaK != Scalar(0)) Kdy_ += Kdd_;
       phi = phi_t;
       mag = mag_t;
       // Converged when the next update is round-off (no test needed after the last iteration).
@@ -255,10 +262,7 @@ class SafeNewmarkStepper : public detail::StepperState<Model> {
         g_.noalias() = this->mass_ * (cm * y_ - b_);
         g_ += this->f_ - this->load_;
       }
-      if (betaK != Scalar(0)) {
-        g_.noalias() += betaK * c.a4 * (Kd_ * y_);
-        g_ += betaK * Kde_;
-      }
+      if (betaK != Scalar(0)) g_ += betaK * (c.a4 * Kdy_ + Kde_);
       if (!(g_.norm() <= s.max_residual_ratio * g0)) return false;
     }
     // The check of the state about to be returned: its energy against the budget with this
@@ -272,7 +276,8 @@ class SafeNewmarkStepper : public detail::StepperState<Model> {
     return true;
   }
 
-  Vector q0_, v0_, a0_, load0_, step_load_, y_, g_, d_, e_, b_, Kde_, trial_, tmp_;
+  Vector q0_, v0_, a0_, load0_, step_load_, y_, g_, d_, e_, b_, Kde_, Kdy_, Kdd_, trial_, tmp_,
+      tmp2_;
   Matrix K_, Kd_, A_;
   DenseSpdSolve<Scalar, Base::R> solver_;
   ModifiedLdlt<Scalar, Base::R> modified_;
