@@ -11,6 +11,7 @@ namespace stvkc {
 inline constexpr int kMaxSteps = 10'000'000;
 inline constexpr int kMaxNewtonIterations = 100;       // integrator.newton_iterations (reduced)
 inline constexpr int kMaxFullNewtonIterations = 1000;  // integrator.max_newton_iterations
+inline constexpr int kMaxSubsteps = 1024;              // integrator.max_substeps (safe step)
 
 // The estimated memory of a precompute (C4, C3 and the blocks they are made from), and the
 // estimated size of a trajectory CSV, above which a command refuses to start.

@@ -22,6 +22,7 @@ MAX_R = 1000  # as the C++ reader: C4 alone holds ~1.3e11 numbers at r = 1000
 MAX_DEPTH = 64  # as the C++ reader (kMaxHeaderDepth): a model header nests four levels deep
 MAX_STEPS = 10_000_000  # as kMaxSteps (generator/common/work_limits.hpp)
 MAX_NEWTON_ITERATIONS = 100  # as kMaxNewtonIterations
+MAX_SUBSTEPS = 1024  # as kMaxSubsteps
 INT32 = (-2**31, 2**31 - 1)  # the integer keys the C++ reader stores as int
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
@@ -71,6 +72,10 @@ class Model:
     beta: float
     gamma: float
     newton_iterations: int
+    on_failure: str
+    retry_iterations: int
+    max_substeps: int
+    energy_tolerance: float
     scalar: str
     form: str
     embed_mesh: bool
@@ -317,6 +322,15 @@ def load(path):
     gamma = _number(path, integ, "gamma", "integrator.", lambda v: v > 0, " > 0")
     newton = _int(path, integ, "newton_iterations", "integrator.", lo=1,
                   hi=MAX_NEWTON_ITERATIONS)
+    # The safe step's budget: absent from model files written before it (defaults then).
+    on_failure = (_choice(path, integ, "on_failure", ("keep", "retry", "substep"), "integrator.")
+                  if "on_failure" in integ else "substep")
+    retry = (_int(path, integ, "retry_iterations", "integrator.", lo=1, hi=MAX_NEWTON_ITERATIONS)
+             if "retry_iterations" in integ else 10)
+    substeps = (_int(path, integ, "max_substeps", "integrator.", lo=1, hi=MAX_SUBSTEPS)
+                if "max_substeps" in integ else 8)
+    energy_tol = (_number(path, integ, "energy_tolerance", "integrator.", lambda v: v >= 1,
+                          " >= 1") if "energy_tolerance" in integ else 1.5)
     codegen = _get(path, h, "codegen", (dict,))
     scalar = _choice(path, codegen, "scalar", ("double", "float"), "codegen.")
     form = _choice(path, codegen, "form", ("auto", "unrolled", "table"), "codegen.")
@@ -399,7 +413,9 @@ def load(path):
 
     model = Model(path=path, name=name, dim=dim, r=r, scene=scene, mass_identity=mass_identity,
                   damping_mass=damping_mass, damping_stiffness=damping_stiffness, dt=dt,
-                  steps=steps, beta=beta, gamma=gamma, newton_iterations=newton, scalar=scalar,
+                  steps=steps, beta=beta, gamma=gamma, newton_iterations=newton,
+                  on_failure=on_failure, retry_iterations=retry, max_substeps=substeps,
+                  energy_tolerance=energy_tol, scalar=scalar,
                   form=form, embed_mesh=embed_mesh, basis=basis, provenance=provenance, K0=K0,
                   C3=C3, C4=C4, M=M, loads=loads, num_vertices=num_vertices,
                   num_elements=num_elements, warnings=warnings)
