@@ -14,6 +14,7 @@
 
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
+#include "test_temp_path.hpp"
 
 namespace stvkc {
 namespace {
@@ -33,7 +34,7 @@ void spit(const fs::path& f, const std::string& text) {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("stvkc_AtomicOutputs_" + name);
+  const fs::path dir = test_temp_path("stvkc_AtomicOutputs_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

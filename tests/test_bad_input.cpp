@@ -21,6 +21,7 @@
 
 #include "common/sha256.hpp"
 #include "model/model_file.hpp"
+#include "test_temp_path.hpp"
 
 namespace stvkc {
 namespace {
@@ -129,7 +130,7 @@ class BadInput : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / (std::string("stvkc_BadInput_") + info->name());
+    dir_ = test_temp_path(std::string("stvkc_BadInput_") + info->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

@@ -20,6 +20,7 @@
 
 #include "common/input_file.hpp"
 #include "hostile_fs_util.hpp"
+#include "test_temp_path.hpp"
 
 namespace stvkc {
 namespace {
@@ -87,7 +88,7 @@ class HostileFiles : public ::testing::TestWithParam<std::tuple<Reader, HostileC
     std::string name = info->name();
     for (char& c : name)
       if (c == '/') c = '_';
-    dir_ = fs::temp_directory_path() / ("stvkc_HostileFiles_" + name);
+    dir_ = test_temp_path("stvkc_HostileFiles_" + name);
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

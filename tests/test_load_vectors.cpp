@@ -14,6 +14,7 @@
 #include "reduced_test_util.hpp"
 #include "sim/reduced_simulation.hpp"
 #include "sim/static_solve.hpp"
+#include "test_temp_path.hpp"
 
 namespace stvkc {
 namespace {
@@ -181,7 +182,7 @@ TEST(LoadVectors, CountIsRecordedInTheModelFileAndKeptByTruncation) {
   EXPECT_EQ(m.basis.load_vectors, 3);
   EXPECT_EQ(truncate(m, 2).basis.load_vectors, 2);
   EXPECT_EQ(truncate(m, 4).basis.load_vectors, 3);
-  const fs::path dir = fs::temp_directory_path() / "stvkc_test_load_vectors";
+  const fs::path dir = test_temp_path("stvkc_test_load_vectors");
   fs::remove_all(dir);
   fs::create_directories(dir);
   write_model(m, dir / "m.json");

@@ -12,6 +12,7 @@
 #include "mesh/mesh.hpp"
 #include "mesh/mesh_check.hpp"
 #include "mesh/mesh_io.hpp"
+#include "test_temp_path.hpp"
 
 namespace stvkc {
 namespace {
@@ -79,7 +80,7 @@ TEST(MeshCheck, ClockwiseTrianglesReoriented) {
 
 TEST(MeshCheck, FromFile) {
   // Triangle 0 (tags 1 3 2) is clockwise; triangle 2 (tags 1 2 5, line 16) is flat on y = 0.
-  const auto dir = std::filesystem::temp_directory_path() / "stvkc_MeshCheck_FromFile";
+  const auto dir = test_temp_path("stvkc_MeshCheck_FromFile");
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "cw.msh") << "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n5\n"
                                    "1 0 0 0\n2 1 0 0\n3 1 1 0\n4 0 1 0\n5 2 0 0\n$EndNodes\n"

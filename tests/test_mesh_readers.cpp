@@ -12,6 +12,7 @@
 #include "mesh/mesh_gmsh.hpp"
 #include "mesh/mesh_io.hpp"
 #include "mesh/mesh_triangle.hpp"
+#include "test_temp_path.hpp"
 
 namespace stvkc {
 namespace {
@@ -29,8 +30,7 @@ class MeshFiles : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           (std::string("stvkc_") + info->test_suite_name() + "_" + info->name());
+    dir_ = test_temp_path(std::string("stvkc_") + info->test_suite_name() + "_" + info->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

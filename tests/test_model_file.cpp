@@ -10,6 +10,7 @@
 #include "reduced/precompute.hpp"
 #include "reduced/reference_evaluator.hpp"
 #include "reduced_test_util.hpp"
+#include "test_temp_path.hpp"
 
 namespace stvkc {
 namespace {
@@ -17,7 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("stvkc_test_" + name);
+  const fs::path d = test_temp_path("stvkc_test_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "report/report_table.hpp"
+#include "test_temp_path.hpp"
 
 namespace {
 
@@ -65,7 +66,7 @@ TEST(Report, ThresholdSentencesReadRight) {
 }
 
 TEST(Report, SmallSceneTableIsCompleteFiniteAndConsistent) {
-  const fs::path dir = fs::temp_directory_path() / "stvkc_test_report";
+  const fs::path dir = test_temp_path("stvkc_test_report");
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "scene.toml")

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "report/report_plots.hpp"
+#include "test_temp_path.hpp"
 
 namespace {
 
@@ -62,7 +64,7 @@ stvkc::ReportResult small_result(const std::string& name, const std::string& lab
 TEST(ReportPlots, NamesLabelsAndPathsAreDrawnAsWritten) {
   const std::string name = "hidden_cook^2{x}@y";
   const std::string label = "my_basis^{k}@'v'";
-  const fs::path dir = fs::temp_directory_path() / "stvkc_plots_a'b@c_d";
+  const fs::path dir = test_temp_path("stvkc_plots_a'b@c_d");
   fs::remove_all(dir);
   const auto written = stvkc::write_plots(small_result(name, label), dir);
   ASSERT_EQ(written.size(), 6u);
@@ -82,7 +84,7 @@ TEST(ReportPlots, NamesLabelsAndPathsAreDrawnAsWritten) {
 TEST(ReportPlots, SmallDisplacementsAreMagnifiedAndSaySo) {
   // The frames move 0.014 on a body of size 1 (1.4 %): magnified 5 times (to 7 %), and the factor
   // is in every frame's title and in the picture of the largest displacement.
-  const fs::path dir = fs::temp_directory_path() / "stvkc_plots_scale";
+  const fs::path dir = test_temp_path("stvkc_plots_scale");
   fs::remove_all(dir);
   const auto written = stvkc::write_plots(small_result("cook", "md"), dir);
   EXPECT_TRUE(fs::exists(dir / "largest_displacement.png"));
@@ -121,13 +123,43 @@ TEST(ReportPlots, CloseLabelsOfOneSizeAreDrawnOnce) {
     row.trajectory_error = error;
     res.rows.push_back(row);
   }
-  const fs::path dir = fs::temp_directory_path() / "stvkc_plots_labels";
+  const fs::path dir = test_temp_path("stvkc_plots_labels");
   fs::remove_all(dir);
   stvkc::write_plots(res, dir);
   const std::vector<std::string> labels = drawn_labels(dir / "error_vs_time.dat");
   EXPECT_EQ(std::count(labels.begin(), labels.end(), "r=5"), 1);
   EXPECT_EQ(std::count(labels.begin(), labels.end(), "r=10"), 2);
   fs::remove_all(dir);
+}
+
+}  // namespace
+
+namespace {
+
+// The plots appear whole: drawn in a staging folder and moved into place, which leaves nothing
+// behind; their scripts name files relatively, so the folder can be moved and a script re-run.
+TEST(ReportPlots, OutputsAreStagedAndScriptsRelocatable) {
+  const fs::path dir = test_temp_path("stvkc_plots_staged");
+  const fs::path moved = test_temp_path("stvkc_plots_staged_moved");
+  fs::remove_all(dir);
+  fs::remove_all(moved);
+  const std::vector<fs::path> written = stvkc::write_plots(small_result("beam", "md"), dir);
+  ASSERT_FALSE(written.empty());
+  for (const fs::path& p : written) EXPECT_GT(fs::file_size(p), 100u) << p;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+    EXPECT_EQ(e.path().filename().string().rfind(".stvkc-plots-", 0), std::string::npos)
+        << "staging folder left behind: " << e.path();
+    if (e.path().extension() == ".gp") {
+      EXPECT_EQ(read(e.path()).find(dir.string()), std::string::npos)
+          << e.path() << " names its folder";
+    }
+  }
+  fs::rename(dir, moved);
+  fs::remove(moved / "tracked_vertex.png");
+  const std::string cmd = "cd '" + moved.string() + "' && gnuplot tracked_vertex.gp 2>/dev/null";
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_GT(fs::file_size(moved / "tracked_vertex.png"), 100u);
+  fs::remove_all(moved);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include "scene/scene.hpp"
 #include "scene/scene_toml.hpp"
 #include "scene/selection.hpp"
+#include "test_temp_path.hpp"
 
 namespace stvkc {
 namespace {
@@ -251,8 +252,7 @@ TEST(SceneRead, LoadVectorsCountTowardsTheBasisSizeAndClashWithAFile) {
 }
 
 TEST(SceneRead, ReadsAFileFromDisk) {
-  const std::filesystem::path folder =
-      std::filesystem::path(::testing::TempDir()) / "stvkc_scene_test";
+  const std::filesystem::path folder = test_temp_path("stvkc_scene_test");
   std::filesystem::create_directories(folder);
   const std::filesystem::path file = folder / "scene.toml";
   std::ofstream(file) << kMinimal;

@@ -2,9 +2,12 @@
 
 #include <fmt/format.h>
 #include <fmt/os.h>
+#include <stdlib.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <map>
 
 #include "common/error.hpp"
@@ -17,9 +20,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
+std::string quoted(const std::string& text);
+
+// Runs a script in its own folder: the scripts name their data and pictures relatively, so the
+// whole set still works after it is moved out of the staging folder (and holds no absolute path).
 void gnuplot(const fs::path& script) {
-  const ProcessResult r = run_process({"gnuplot", script.string()});
-  if (r.exit_code != 0) fail("gnuplot failed on {}:\n{}", script.string(), r.err);
+  const ProcessResult r = run_process(
+      {"gnuplot", "-e", "cd " + quoted(script.parent_path().string()), script.string()});
+  if (r.exit_code != 0) fail("gnuplot failed on {}:\n{}", script.filename().string(), r.err);
 }
 
 // `text` as a gnuplot single-quoted string (a quote is doubled), to be shown as written: every
@@ -76,17 +84,37 @@ void plot_twice(const fs::path& dir, const std::string& stem, const std::string&
   const fs::path script = dir / (stem + ".gp");
   auto out = fmt::output_file(script.string());
   out.print("set terminal svg size {} dynamic background '#ffffff'\nset output {}\n{}\n", size_svg,
-            quoted((dir / stem).string() + ".svg"), body);
+            quoted(stem + ".svg"), body);
   out.print("set terminal pngcairo size {}\nset output {}\nreplot\n", size_png,
-            quoted((dir / stem).string() + ".png"));
+            quoted(stem + ".png"));
   out.close();
   gnuplot(script);
 }
 
-}  // namespace
+// A folder of its own beside the outputs, removed with everything left in it unless its files
+// were moved out: the plots are drawn there and renamed into place only when all of them are done.
+class StagingFolder {
+ public:
+  explicit StagingFolder(const fs::path& dir) {
+    std::string name = (dir / ".stvkc-plots-XXXXXX").string();
+    if (!mkdtemp(name.data()))
+      fail("{}: cannot create a folder for the plots there ({}); check that it is writable",
+           dir.string(), std::strerror(errno));
+    path_ = name;
+  }
+  StagingFolder(const StagingFolder&) = delete;
+  StagingFolder& operator=(const StagingFolder&) = delete;
+  ~StagingFolder() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
 
-std::vector<fs::path> write_plots(const ReportResult& res, const fs::path& dir) {
-  fs::create_directories(dir);
+ private:
+  fs::path path_;
+};
+
+std::vector<fs::path> draw_plots(const ReportResult& res, const fs::path& dir) {
   std::vector<fs::path> written;
 
   // Error against run time: one line per basis through the generated solvers' points.
@@ -146,12 +174,11 @@ std::vector<fs::path> write_plots(const ReportResult& res, const fs::path& dir) 
         4 * max_error, full_us, full_us, full_us, full_us, full_us * 2);
     body += "plot ";
     for (size_t i = 0; i < order.size(); ++i)
-      body += fmt::format("{}{} index {} using 1:2 with linespoints lw 2 pt 7 title {} noenhanced",
-                          i ? ", " : "", quoted((dir / "error_vs_time.dat").string()), i,
-                          quoted(basis_title(order[i])));
+      body +=
+          fmt::format("{}{} index {} using 1:2 with linespoints lw 2 pt 7 title {} noenhanced",
+                      i ? ", " : "", quoted("error_vs_time.dat"), i, quoted(basis_title(order[i])));
     body += fmt::format("{}{} index {} using 1:2:3 with labels offset 0,1 notitle",
-                        order.empty() ? "" : ", ", quoted((dir / "error_vs_time.dat").string()),
-                        order.size());
+                        order.empty() ? "" : ", ", quoted("error_vs_time.dat"), order.size());
     plot_twice(dir, "error_vs_time", body, "900,600", "900,600");
     written.push_back(dir / "error_vs_time.svg");
     written.push_back(dir / "error_vs_time.png");
@@ -175,7 +202,7 @@ std::vector<fs::path> write_plots(const ReportResult& res, const fs::path& dir) 
                            res.tracked_component == 0 ? "x" : "y")));
     for (size_t i = 0; i < res.tracked.size(); ++i)
       body += fmt::format("{}{} using 1:{} with lines lw {} title {} noenhanced", i ? ", " : "",
-                          quoted((dir / "tracked_vertex.dat").string()), i + 2, i == 0 ? 3 : 1.5,
+                          quoted("tracked_vertex.dat"), i + 2, i == 0 ? 3 : 1.5,
                           quoted(res.tracked[i].label));
     plot_twice(dir, "tracked_vertex", body, "900,500", "900,500");
     written.push_back(dir / "tracked_vertex.svg");
@@ -236,11 +263,11 @@ std::vector<fs::path> write_plots(const ReportResult& res, const fs::path& dir) 
       out.print(
           "unset colorbox\nset title 'full space'\n"
           "plot {} index {} using 1:2:3 with lines lc palette lw 1.5\n",
-          quoted(frames.string()), 2 * f);
+          quoted(frames.filename().string()), 2 * f);
       out.print(
           "set colorbox\nset title {} noenhanced\n"
           "plot {} index {} using 1:2:3 with lines lc palette lw 1.5\n",
-          quoted(res.reduced_label), quoted(frames.string()), 2 * f + 1);
+          quoted(res.reduced_label), quoted(frames.filename().string()), 2 * f + 1);
       out.print("unset multiplot\n");
     };
     const auto setup = [&](fmt::ostream& out) {
@@ -253,7 +280,7 @@ std::vector<fs::path> write_plots(const ReportResult& res, const fs::path& dir) 
     const fs::path script = dir / "animation.gp";
     auto out = fmt::output_file(script.string());
     out.print("set terminal gif animate delay 6 size 1200,440\nset output {}\n",
-              quoted((dir / "animation.gif").string()));
+              quoted("animation.gif"));
     setup(out);
     for (size_t f = 0; f < res.frame_steps.size(); ++f) frame(out, f);
     out.close();
@@ -263,13 +290,32 @@ std::vector<fs::path> write_plots(const ReportResult& res, const fs::path& dir) 
     const fs::path still = dir / "largest_displacement.gp";
     auto picture = fmt::output_file(still.string());
     picture.print("set terminal pngcairo size 1200,440\nset output {}\n",
-                  quoted((dir / "largest_displacement.png").string()));
+                  quoted("largest_displacement.png"));
     setup(picture);
     frame(picture, largest_frame);
     picture.close();
     gnuplot(still);
     written.push_back(dir / "largest_displacement.png");
   }
+  return written;
+}
+
+}  // namespace
+
+std::vector<fs::path> write_plots(const ReportResult& res, const fs::path& dir) {
+  fs::create_directories(dir);
+  const StagingFolder staging(dir);
+  const std::vector<fs::path> drawn = draw_plots(res, staging.path());
+  // Each file is renamed over its old version whole; a failure above left them all untouched.
+  std::vector<fs::path> written;
+  for (const fs::directory_entry& e : fs::directory_iterator(staging.path())) {
+    std::error_code ec;
+    fs::rename(e.path(), dir / e.path().filename(), ec);
+    if (ec)
+      fail("{}: cannot move the plot {} into place ({}); check that the folder is writable",
+           dir.string(), e.path().filename().string(), ec.message());
+  }
+  for (const fs::path& p : drawn) written.push_back(dir / p.filename());
   return written;
 }
 
