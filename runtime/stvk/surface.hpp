@@ -43,6 +43,7 @@ Surface<Dim> boundary_surface(const int* elements, int num_elements) {
   };
   struct Entry {
     Facet sorted, oriented;
+    int order;  // position in element order: ties sort by it, so the result is deterministic
   };
   std::vector<Entry> all;
   all.reserve(static_cast<std::size_t>(num_elements) * kFacets);
@@ -50,11 +51,12 @@ Surface<Dim> boundary_surface(const int* elements, int num_elements) {
     for (const Facet& f : facets_of(elements + e * (Dim + 1))) {
       Facet s = f;
       std::sort(s.begin(), s.end());
-      all.push_back({s, f});
+      all.push_back({s, f, static_cast<int>(all.size())});
     }
-  // Stable: facets keep element order within one key, so the result is deterministic.
-  std::stable_sort(all.begin(), all.end(),
-                   [](const Entry& a, const Entry& b) { return a.sorted < b.sorted; });
+  // The element order breaks ties: the order of a stable sort, without its temporary buffer.
+  std::sort(all.begin(), all.end(), [](const Entry& a, const Entry& b) {
+    return a.sorted < b.sorted || (a.sorted == b.sorted && a.order < b.order);
+  });
   Surface<Dim> out;
   for (std::size_t i = 0; i < all.size();) {
     std::size_t j = i + 1;
