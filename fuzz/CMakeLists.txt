@@ -25,7 +25,9 @@ stvkc_fuzz_target(fuzz_scene fuzz_scene.cpp ${PROJECT_SOURCE_DIR}/generator/scen
                   ${PROJECT_SOURCE_DIR}/generator/scene/toml_text_check.cpp)
 target_include_directories(fuzz_scene PRIVATE ${PROJECT_SOURCE_DIR}/generator)
 target_compile_definitions(fuzz_scene PRIVATE TOML_HEADER_ONLY=1)
-target_link_libraries(fuzz_scene PRIVATE Eigen3::Eigen fmt::fmt)
+# The common stage (instrumented like the others) for what the reader uses from it: the bounded
+# file read, the work limits, the warnings.
+target_link_libraries(fuzz_scene PRIVATE stvkc_common Eigen3::Eigen fmt::fmt)
 
 foreach(_target IN ITEMS gmsh triangle basis model model_header)
   stvkc_fuzz_target(fuzz_${_target} fuzz_${_target}.cpp)
