@@ -64,8 +64,8 @@ class CompiledModel final : public AppModel {
     surface_ = stvk::boundary_surface<2>(tris_.data(), Model::kNumTriangles);
     Scalar q0[R] = {}, f[R], K[R * R];
     Model::internal_force_and_stiffness(q0, f, K);
-    K0_ = Eigen::Map<const Eigen::Matrix<Scalar, R, R, Eigen::RowMajor>>(K).template cast<double>();
-    K0_ldlt_.compute(K0_);
+    K0_ldlt_.compute(
+        Eigen::Map<const Eigen::Matrix<Scalar, R, R, Eigen::RowMajor>>(K).template cast<double>());
   }
   std::string name() const override { return label_; }
   int r() const override { return R; }
@@ -142,7 +142,6 @@ class CompiledModel final : public AppModel {
   std::vector<int> tris_;
   std::vector<double> rest_;
   stvk::Surface<2> surface_;
-  Eigen::Matrix<double, R, R> K0_;
   Eigen::LDLT<Eigen::Matrix<double, R, R>> K0_ldlt_;
   typename Model::Stepper stepper_;
   Scalar user_[R] = {};

@@ -33,14 +33,13 @@ LoadVectors static_load_vectors(const SparseMatrix& K0, const SparseMatrix& M,
     fail("{}: load vectors: K0 cannot be factorized; is the model constrained?", what);
   const Eigen::MatrixXd S = solver.solve(forces);
   for (Eigen::Index k = 0; k < S.cols(); ++k) {
-    Eigen::VectorXd s = S.col(k);
-    const double before = std::sqrt(std::max(0.0, s.dot(M * s)));
+    Eigen::MatrixXd col = S.col(k);  // one column: deflate works on matrices
+    const double before = std::sqrt(std::max(0.0, col.col(0).dot(M * col.col(0))));
     if (!(before > 0.0)) {
       out.notes.push_back(fmt::format(
           "{}: load {} acts on fixed vertices only, so it has no load vector", what, k));
       continue;
     }
-    Eigen::MatrixXd col = s;
     deflate(col, out.vectors, M);
     const double after = std::sqrt(std::max(0.0, col.col(0).dot(M * col.col(0))));
     // The same threshold as mass_orthonormalize: a response that keeps less than 1e-10 of its
