@@ -41,7 +41,9 @@ target_compile_definitions(stvkc_common PUBLIC STVKC_VERSION="${PROJECT_VERSION}
 
 stvkc_add_stage(mesh PUBLIC stvkc_common Eigen3::Eigen)
 stvkc_add_stage(scene PUBLIC stvkc_mesh Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus)
-stvkc_add_stage(fem PUBLIC stvkc_scene Eigen3::Eigen)
+# fem takes the boundary surface of tetrahedra from the runtime (stvk/surface.hpp), so that
+# tractions act on the faces an app draws.
+stvkc_add_stage(fem PUBLIC stvkc_scene Eigen3::Eigen stvk_runtime)
 stvkc_add_stage(basis PUBLIC stvkc_fem Eigen3::Eigen PRIVATE Spectra::Spectra)
 # reduced's evaluators take the runtime's settings (stvk/settings.hpp) in their headers.
 stvkc_add_stage(reduced PUBLIC stvkc_basis Eigen3::Eigen stvk_runtime)

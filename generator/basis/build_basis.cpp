@@ -28,7 +28,7 @@ Eigen::MatrixXd weighted_modes_and_derivatives(const Eigen::MatrixXd& modes,
 
 Basis build_basis(const Problem& p, const BasisOptions& options) {
   const BasisSpec& spec = p.scene.basis;
-  const StvkFem<2>& fem = *p.fem;
+  const Fem& fem = *p.fem;
   const SparseMatrix M = fem.mass();
   const std::string scene_name = p.scene.file.filename().string();
   Basis b;

@@ -58,7 +58,7 @@ LoadVectors static_load_vectors(const SparseMatrix& K0, const SparseMatrix& M,
   return out;
 }
 
-Eigen::MatrixXd weighted_load_derivatives(const StvkFem<2>& fem, const SparseMatrix& K0,
+Eigen::MatrixXd weighted_load_derivatives(const Fem& fem, const SparseMatrix& K0,
                                           const Eigen::MatrixXd& modes,
                                           const Eigen::VectorXd& lambda, const Eigen::MatrixXd& L) {
   const int k = static_cast<int>(modes.cols()), nl = static_cast<int>(L.cols());

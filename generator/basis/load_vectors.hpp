@@ -27,7 +27,7 @@ LoadVectors static_load_vectors(const SparseMatrix& K0, const SparseMatrix& M,
 // K0 Φ_is = −(∂K/∂u)[ψ_i] s, weighted as the modes' own pairs are with s counted as a mode whose
 // eigenvalue is its Rayleigh quotient λ_s = sᵀ K0 s (s is M-normalized): λ1² / (λ_i λ_s).
 // free DOFs × k·cols(L), load-major.
-Eigen::MatrixXd weighted_load_derivatives(const StvkFem<2>& fem, const SparseMatrix& K0,
+Eigen::MatrixXd weighted_load_derivatives(const Fem& fem, const SparseMatrix& K0,
                                           const Eigen::MatrixXd& modes,
                                           const Eigen::VectorXd& eigenvalues,
                                           const Eigen::MatrixXd& L);

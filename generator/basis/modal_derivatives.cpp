@@ -7,8 +7,7 @@
 
 namespace stvkc {
 
-template <int Dim>
-Eigen::MatrixXd modal_derivatives(const StvkFem<Dim>& fem, const SparseMatrix& K0,
+Eigen::MatrixXd modal_derivatives(const Fem& fem, const SparseMatrix& K0,
                                   const Eigen::MatrixXd& modes) {
   const DofMap& dofs = fem.dofs();
   const Eigen::MatrixXd rhs_all = stiffness_derivatives(fem, dofs.expand_rows(modes));
@@ -19,10 +18,5 @@ Eigen::MatrixXd modal_derivatives(const StvkFem<Dim>& fem, const SparseMatrix& K
     fail("modal derivatives: K0 cannot be factorized; is the model constrained?");
   return solver.solve(rhs);
 }
-
-template Eigen::MatrixXd modal_derivatives<2>(const StvkFem<2>&, const SparseMatrix&,
-                                              const Eigen::MatrixXd&);
-template Eigen::MatrixXd modal_derivatives<3>(const StvkFem<3>&, const SparseMatrix&,
-                                              const Eigen::MatrixXd&);
 
 }  // namespace stvkc

@@ -3,14 +3,12 @@
 // response of the static equilibrium along two linear modes.
 #include <Eigen/Core>
 
-#include "fem/stvk_fem.hpp"
+#include "fem/fem.hpp"
 
 namespace stvkc {
 
 // modes: free DOFs × k. Returns free DOFs × k(k+1)/2 in pair order p(i, j) = j(j+1)/2 + i.
-// Instantiated for Dim = 2 and 3.
-template <int Dim>
-Eigen::MatrixXd modal_derivatives(const StvkFem<Dim>& fem, const SparseMatrix& K0,
+Eigen::MatrixXd modal_derivatives(const Fem& fem, const SparseMatrix& K0,
                                   const Eigen::MatrixXd& modes);
 
 }  // namespace stvkc

@@ -18,7 +18,7 @@ struct NodalLoad {
   bool active(double t) const { return t >= start && t <= end; }
 };
 
-std::vector<NodalLoad> assemble_loads(const StvkFem<2>& fem, const Scene& scene);
+std::vector<NodalLoad> assemble_loads(const Fem& fem, const Scene& scene);
 
 // Σ of the loads active at time t, over all DOFs.
 Eigen::VectorXd external_force(const std::vector<NodalLoad>& loads, double t, int num_dofs);

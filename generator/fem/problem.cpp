@@ -5,6 +5,7 @@
 #include "common/error.hpp"
 #include "mesh/mesh_check.hpp"
 #include "mesh/mesh_io.hpp"
+#include "scene/scene_dimension.hpp"
 #include "scene/selection.hpp"
 
 namespace stvkc {
@@ -12,8 +13,7 @@ namespace stvkc {
 Problem make_problem(Scene scene) {
   Mesh mesh = read_mesh(scene.mesh_file, scene.mesh_file.filename().string());
   check_mesh(mesh);
-  if (mesh.dim != 2)
-    fail("{}: a {}D mesh; stvkc handles 2D triangle meshes for now", mesh.source, mesh.dim);
+  check_scene_dimension(scene, mesh);
   if (scene.constraints.empty())
     fail(
         "{}: the scene has no [[constraints]]; a free-floating body has rigid modes that the "
@@ -21,7 +21,10 @@ Problem make_problem(Scene scene) {
         scene.file.filename().string());
   const std::vector<int> fixed = fixed_dofs(mesh, scene);
   Problem p;
-  p.fem = std::make_unique<StvkFem<2>>(mesh, scene.material, fixed);
+  if (mesh.dim == 3)
+    p.fem = std::make_unique<StvkFem<3>>(mesh, scene.material, fixed);
+  else
+    p.fem = std::make_unique<StvkFem<2>>(mesh, scene.material, fixed);
   if (p.fem->num_free() == 0)
     fail("{}: every vertex is constrained; nothing can move", scene.file.filename().string());
   // Constraints that leave a rigid motion free (one fixed vertex: a rotation about it; a part of

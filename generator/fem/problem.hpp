@@ -13,7 +13,7 @@ namespace stvkc {
 
 struct Problem {
   Scene scene;
-  std::unique_ptr<StvkFem<2>> fem;
+  std::unique_ptr<Fem> fem;
   std::vector<NodalLoad> loads;
   const Mesh& mesh() const { return fem->mesh(); }
 };

@@ -12,5 +12,7 @@ namespace stvkc {
 // result is (∂K/∂u)[ψ_i] ψ_j over all DOFs. Instantiated for Dim = 2 and 3.
 template <int Dim>
 Eigen::MatrixXd stiffness_derivatives(const StvkFem<Dim>& fem, const Eigen::MatrixXd& Psi);
+// The same for the FEM of either dimension.
+Eigen::MatrixXd stiffness_derivatives(const Fem& fem, const Eigen::MatrixXd& Psi);
 
 }  // namespace stvkc

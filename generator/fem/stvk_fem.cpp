@@ -1,6 +1,7 @@
 #include "fem/stvk_fem.hpp"
 
 #include <algorithm>
+#include <utility>
 
 #include "common/error.hpp"
 #include "mesh/mesh_check.hpp"
@@ -21,19 +22,25 @@ std::vector<int> with_unused_vertices_fixed(const Mesh& mesh, std::vector<int> f
 }  // namespace
 
 template <int Dim>
-StvkFem<Dim>::StvkFem(const Mesh& mesh, const Material& material,
-                      const std::vector<int>& fixed_dofs)
-    : mesh_(mesh),
-      material_(material),
-      lame_(lame_parameters(material, Dim)),
-      dofs_(mesh.num_dofs(), with_unused_vertices_fixed<Dim>(mesh, fixed_dofs)) {
+StvkFem<Dim>::StvkFem(const Mesh& mesh, std::vector<Material> materials,
+                      std::vector<int> element_material, const std::vector<int>& fixed_dofs)
+    : Fem(mesh, DofMap(mesh.num_dofs(), with_unused_vertices_fixed<Dim>(mesh, fixed_dofs))),
+      materials_(std::move(materials)),
+      element_material_(std::move(element_material)) {
   if (mesh.dim != Dim) fail("internal: a {}D mesh given to the {}D FEM", mesh.dim, Dim);
   const int ne = mesh.num_elements();
+  if (materials_.empty()) fail("internal: the FEM needs at least one material");
+  if (element_material_.empty()) element_material_.assign(ne, 0);
+  if (static_cast<int>(element_material_.size()) != ne)
+    fail("internal: {} material indices for {} elements", element_material_.size(), ne);
+  for (int m : element_material_)
+    if (m < 0 || m >= num_materials()) fail("internal: material index {} out of range", m);
+  for (const Material& m : materials_) lames_.push_back(lame_parameters(m, Dim));
   geometry_.reserve(ne);
   for (int e = 0; e < ne; ++e) {
     typename Shape::Positions X;
     for (int a = 0; a < Shape::kVertices; ++a) X.col(a) = mesh.vertices.col(mesh.elements(a, e));
-    geometry_.push_back(element_geometry<Dim>(X, material.thickness));
+    geometry_.push_back(element_geometry<Dim>(X, material(e).thickness));
     if (!(geometry_.back().signed_det > 0.0))
       fail("{}: element {} is degenerate or inverted (det Dm = {}); check the mesh", mesh.source, e,
            geometry_.back().signed_det);
@@ -86,7 +93,7 @@ template <int Dim>
 double StvkFem<Dim>::energy(const Eigen::VectorXd& u) const {
   double W = 0.0;
   for (int e = 0; e < mesh_.num_elements(); ++e)
-    W += element_energy<Dim>(geometry_[e], lame_, element_dofs(u, e));
+    W += element_energy<Dim>(geometry_[e], lame(e), element_dofs(u, e));
   return W;
 }
 
@@ -94,7 +101,7 @@ template <int Dim>
 Eigen::VectorXd StvkFem<Dim>::internal_force(const Eigen::VectorXd& u) const {
   Eigen::VectorXd f = Eigen::VectorXd::Zero(dofs_.num_dofs());
   for (int e = 0; e < mesh_.num_elements(); ++e) {
-    const auto fe = element_force<Dim>(geometry_[e], lame_, element_dofs(u, e));
+    const auto fe = element_force<Dim>(geometry_[e], lame(e), element_dofs(u, e));
     for (int a = 0; a < Shape::kVertices; ++a)
       f.template segment<Dim>(Dim * mesh_.elements(a, e)) += fe.template segment<Dim>(Dim * a);
   }
@@ -112,7 +119,7 @@ void StvkFem<Dim>::force_and_stiffness(const Eigen::VectorXd& u, Eigen::VectorXd
   typename Shape::DofVector fe;
   typename Shape::DofMatrix Ke;
   for (int e = 0; e < mesh_.num_elements(); ++e) {
-    element_force_and_stiffness<Dim>(geometry_[e], lame_, element_dofs(u, e), fe, Ke);
+    element_force_and_stiffness<Dim>(geometry_[e], lame(e), element_dofs(u, e), fe, Ke);
     for (int a = 0; a < Shape::kVertices; ++a)
       f.template segment<Dim>(Dim * mesh_.elements(a, e)) += fe.template segment<Dim>(Dim * a);
     const int* slot = &scatter_[static_cast<size_t>(e) * Shape::kDofs * Shape::kDofs];
@@ -124,22 +131,13 @@ void StvkFem<Dim>::force_and_stiffness(const Eigen::VectorXd& u, Eigen::VectorXd
 }
 
 template <int Dim>
-SparseMatrix StvkFem<Dim>::stiffness(const Eigen::VectorXd& u) const {
-  Eigen::VectorXd f;
-  SparseMatrix K;
-  force_and_stiffness(u, f, K);
-  return K;
-}
-
-template <int Dim>
 SparseMatrix StvkFem<Dim>::mass(MassKind kind) const {
   SparseMatrix M = pattern_;
   double* values = M.valuePtr();
   std::fill(values, values + M.nonZeros(), 0.0);
-  const double rho = material_.density;
   constexpr int n = Shape::kVertices;
   for (int e = 0; e < mesh_.num_elements(); ++e) {
-    const double m = rho * geometry_[e].volume;
+    const double m = material(e).density * geometry_[e].volume;
     const int* slot = &scatter_[static_cast<size_t>(e) * Shape::kDofs * Shape::kDofs];
     for (int b = 0; b < n; ++b)
       for (int k = 0; k < Dim; ++k)
@@ -161,7 +159,7 @@ SparseMatrix StvkFem<Dim>::mass_all_dofs() const {
   std::vector<Eigen::Triplet<double>> t;
   constexpr int n = Shape::kVertices;
   for (int e = 0; e < mesh_.num_elements(); ++e) {
-    const double m = material_.density * geometry_[e].volume;
+    const double m = material(e).density * geometry_[e].volume;
     for (int a = 0; a < n; ++a)
       for (int b = 0; b < n; ++b)
         for (int c = 0; c < Dim; ++c)

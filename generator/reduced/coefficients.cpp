@@ -54,7 +54,8 @@ constexpr std::array<std::array<int, 2>, kFeatures<Dim> - Dim> shear_entries() {
 // Features of L_i (columns of PhiL) and H_ij (columns of PhiH) for the elements [begin, end).
 template <int Dim>
 void accumulate_chunk(const StvkFem<Dim>& fem, const Eigen::MatrixXd& U, int begin, int end,
-                      int block, const Eigen::Matrix<double, kFeatures<Dim>, kFeatures<Dim>>& LT,
+                      int block,
+                      const std::vector<Eigen::Matrix<double, kFeatures<Dim>, kFeatures<Dim>>>& LTs,
                       Partial& out, std::atomic<long>& done) {
   constexpr int NF = kFeatures<Dim>;
   constexpr auto kShear = shear_entries<Dim>();
@@ -73,6 +74,7 @@ void accumulate_chunk(const StvkFem<Dim>& fem, const Eigen::MatrixXd& U, int beg
       const int e = b0 + b;
       mode_gradients<Dim>(fem, U, e, G);
       const double s = std::sqrt(fem.geometry()[e].volume);
+      const auto& LT = LTs[fem.material_index(e)];
       for (int i = 0; i < r; ++i) {
         for (int c = 0; c < Dim; ++c) raw(c, i) = G(at(c, c), i);
         for (int k = 0; k < NF - Dim; ++k) {
@@ -150,7 +152,8 @@ Coefficients compute_coefficients(const StvkFem<Dim>& fem, const Eigen::MatrixXd
                                   const CoefficientOptions& options) {
   const int r = static_cast<int>(U.cols()), P = num_pairs(r);
   const int ne = fem.mesh().num_elements();
-  const auto LT = feature_factor<Dim>(fem.lame());
+  std::vector<Eigen::Matrix<double, kFeatures<Dim>, kFeatures<Dim>>> LTs;
+  for (int m = 0; m < fem.num_materials(); ++m) LTs.push_back(feature_factor<Dim>(fem.lame_of(m)));
   const int block = std::max(1, options.block_elements);
 
   std::vector<Partial> partials(kChunks);
@@ -166,7 +169,7 @@ Coefficients compute_coefficients(const StvkFem<Dim>& fem, const Eigen::MatrixXd
       for (int c; (c = next++) < kChunks;) {
         const int begin = static_cast<int>(static_cast<long>(ne) * c / kChunks);
         const int end = static_cast<int>(static_cast<long>(ne) * (c + 1) / kChunks);
-        accumulate_chunk<Dim>(fem, U, begin, end, block, LT, partials[c], done);
+        accumulate_chunk<Dim>(fem, U, begin, end, block, LTs, partials[c], done);
       }
     } catch (...) {  // bad_alloc on a huge r: rethrown on the calling thread
       std::lock_guard<std::mutex> lock(error_mutex);
@@ -228,5 +231,10 @@ template Coefficients compute_coefficients<2>(const StvkFem<2>&, const Eigen::Ma
                                               const CoefficientOptions&);
 template Coefficients compute_coefficients<3>(const StvkFem<3>&, const Eigen::MatrixXd&,
                                               const CoefficientOptions&);
+
+Coefficients compute_coefficients(const Fem& fem, const Eigen::MatrixXd& U,
+                                  const CoefficientOptions& options) {
+  return visit_fem(fem, [&](const auto& f) { return compute_coefficients(f, U, options); });
+}
 
 }  // namespace stvkc

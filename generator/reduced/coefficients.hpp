@@ -40,6 +40,9 @@ void check_coefficient_memory(long r, long num_dofs, const std::string& where);
 template <int Dim>
 Coefficients compute_coefficients(const StvkFem<Dim>& fem, const Eigen::MatrixXd& U,
                                   const CoefficientOptions& options = {});
+// The same for the FEM of either dimension.
+Coefficients compute_coefficients(const Fem& fem, const Eigen::MatrixXd& U,
+                                  const CoefficientOptions& options = {});
 
 // Numbers per symmetric Dim × Dim tensor: the diagonal, then the off-diagonal (c, d), c < d.
 template <int Dim>

@@ -34,7 +34,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 ReducedModel reduce(const Problem& p, const Basis& basis, const PrecomputeOptions& options,
                     PrecomputeTimings* timings) {
-  const StvkFem<2>& fem = *p.fem;
+  const Fem& fem = *p.fem;
   ReducedModel m;
   m.name = p.scene.name;
   m.dim = fem.mesh().dim;

@@ -2,7 +2,7 @@
 
 namespace stvkc {
 
-ProjectedModel::ProjectedModel(const StvkFem<2>* fem, const ReducedModel* model)
+ProjectedModel::ProjectedModel(const Fem* fem, const ReducedModel* model)
     : fem_(fem), m_(model), U_free_(fem->num_free(), model->r) {
   for (int i = 0; i < fem->num_free(); ++i)
     U_free_.row(i) = model->U.row(fem->dofs().full_index(i));

@@ -18,7 +18,7 @@ class ProjectedModel {
   static constexpr int r = Eigen::Dynamic;
   static constexpr bool kMassIdentity = false;
 
-  ProjectedModel(const StvkFem<2>* fem, const ReducedModel* model);
+  ProjectedModel(const Fem* fem, const ReducedModel* model);
   int size() const { return m_->r; }
   stvk::Settings<double> settings() const { return ReferenceModel(m_).settings(); }
   void internal_force(const double* q, double* f, double* energy = nullptr) const;
@@ -30,7 +30,7 @@ class ProjectedModel {
   void mass(double* M) const { ReferenceModel(m_).mass(M); }
 
  private:
-  const StvkFem<2>* fem_;
+  const Fem* fem_;
   const ReducedModel* m_;
   Eigen::MatrixXd U_free_;  // U restricted to the free DOFs
 };

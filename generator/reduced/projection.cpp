@@ -2,12 +2,12 @@
 
 namespace stvkc {
 
-Eigen::VectorXd projected_force(const StvkFem<2>& fem, const Eigen::MatrixXd& U,
+Eigen::VectorXd projected_force(const Fem& fem, const Eigen::MatrixXd& U,
                                 const Eigen::VectorXd& q) {
   return U.transpose() * fem.internal_force(U * q);
 }
 
-Eigen::MatrixXd projected_stiffness(const StvkFem<2>& fem, const Eigen::MatrixXd& U,
+Eigen::MatrixXd projected_stiffness(const Fem& fem, const Eigen::MatrixXd& U,
                                     const Eigen::VectorXd& q) {
   Eigen::MatrixXd Ufree(fem.num_free(), U.cols());
   for (int i = 0; i < fem.num_free(); ++i) Ufree.row(i) = U.row(fem.dofs().full_index(i));
@@ -15,7 +15,7 @@ Eigen::MatrixXd projected_stiffness(const StvkFem<2>& fem, const Eigen::MatrixXd
   return Ufree.transpose() * (K * Ufree);
 }
 
-double projected_energy(const StvkFem<2>& fem, const Eigen::MatrixXd& U, const Eigen::VectorXd& q) {
+double projected_energy(const Fem& fem, const Eigen::MatrixXd& U, const Eigen::VectorXd& q) {
   return fem.energy(U * q);
 }
 

@@ -8,10 +8,10 @@
 namespace stvkc {
 
 // U: all DOFs × r.
-Eigen::VectorXd projected_force(const StvkFem<2>& fem, const Eigen::MatrixXd& U,
+Eigen::VectorXd projected_force(const Fem& fem, const Eigen::MatrixXd& U,
                                 const Eigen::VectorXd& q);
-Eigen::MatrixXd projected_stiffness(const StvkFem<2>& fem, const Eigen::MatrixXd& U,
+Eigen::MatrixXd projected_stiffness(const Fem& fem, const Eigen::MatrixXd& U,
                                     const Eigen::VectorXd& q);
-double projected_energy(const StvkFem<2>& fem, const Eigen::MatrixXd& U, const Eigen::VectorXd& q);
+double projected_energy(const Fem& fem, const Eigen::MatrixXd& U, const Eigen::VectorXd& q);
 
 }  // namespace stvkc

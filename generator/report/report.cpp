@@ -99,7 +99,7 @@ ReportResult run_report(const ReportOptions& o) {
   const Scene scene = read_scene(o.scene);
   const int max_r = *std::max_element(o.sizes.begin(), o.sizes.end());
   const Problem full_problem = make_problem(scene);
-  const StvkFem<2>& fem = *full_problem.fem;
+  const Fem& fem = *full_problem.fem;
   const SparseMatrix M_all = fem.mass_all_dofs();
   const int steps = scene.integrator.steps;
   if (steps < 10) fail("{}: the report needs integrator.steps >= 10", o.scene.string());
@@ -135,22 +135,28 @@ ReportResult run_report(const ReportOptions& o) {
       static_cast<double>(fs_stats.newton_iterations) / std::max(1, fs_stats.steps);
   res.rows.push_back(full_row);
 
-  // The tracked vertex: the one that moves most.
+  // The tracked vertex: the one that moves most; its component: the largest at the time its x
+  // displacement peaks (the later one of equal ones).
+  const int dim = fem.dim();
   {
     Eigen::Index best = 0;
     double peak = -1;
     for (int v = 0; v < fem.mesh().num_vertices(); ++v)
       for (int t = 0; t <= steps; ++t) {
-        const double d = full.block<2, 1>(2 * v, t).norm();
+        const double d = full.block(dim * v, t, dim, 1).norm();
         if (d > peak) peak = d, best = v;
       }
     res.tracked_vertex = static_cast<int>(best);
     Eigen::Index t_peak;
-    full.row(2 * best).cwiseAbs().maxCoeff(&t_peak);
-    res.tracked_component =
-        std::abs(full(2 * best, t_peak)) > std::abs(full(2 * best + 1, t_peak)) ? 0 : 1;
+    full.row(dim * best).cwiseAbs().maxCoeff(&t_peak);
+    res.tracked_component = 0;
+    for (int c = 1; c < dim; ++c)
+      if (!(std::abs(full(dim * best + res.tracked_component, t_peak)) >
+            std::abs(full(dim * best + c, t_peak))))
+        res.tracked_component = c;
     TrackedSeries s{"full space", {}};
-    for (int t = 0; t <= steps; ++t) s.values.push_back(full(2 * best + res.tracked_component, t));
+    for (int t = 0; t <= steps; ++t)
+      s.values.push_back(full(dim * best + res.tracked_component, t));
     res.tracked.push_back(std::move(s));
   }
   const int frame_every = std::max(1, steps / 60);
@@ -234,7 +240,7 @@ ReportResult run_report(const ReportOptions& o) {
         TrackedSeries s{fmt::format("{}, r = {}", basis, r), {}};
         for (int t = 0; t <= steps; ++t) {
           const int c = std::min(t, run.steps);
-          s.values.push_back(m.U.row(2 * res.tracked_vertex + res.tracked_component) *
+          s.values.push_back(m.U.row(dim * res.tracked_vertex + res.tracked_component) *
                              run.q.col(c));
         }
         res.tracked.push_back(std::move(s));

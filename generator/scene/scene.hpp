@@ -44,12 +44,16 @@ struct Material {
   double density = 0.0;  // kg/m^3
   Plane plane = Plane::Stress;
   double thickness = 1.0;  // m, 2D only
+  // Where the scene gave plane and thickness (0: not given), to refuse them on a 3D mesh.
+  int plane_line = 0;
+  int thickness_line = 0;
 };
 
 struct Load {
   enum class Kind { Gravity, Traction, Point };
   Kind kind = Kind::Gravity;
   Eigen::VectorXd value;  // acceleration (gravity), traction (force/area) or force (point)
+  int value_line = 0;     // of the value's key in the scene file, for messages
   VertexSelector where;   // traction and point loads
   double start = 0.0;
   double end = std::numeric_limits<double>::infinity();

@@ -27,9 +27,8 @@
 namespace stvkc {
 namespace {
 
-// This version reads 2D scenes (triangle meshes): vectors have two components and boxes no z.
-constexpr int kDim = 2;
-
+// The parser does not read the mesh: a vector may have 2 or 3 components and a box z bounds, and
+// make_problem checks them against the mesh's dimension (check_scene_dimension).
 // Allowed keys or values, in the order messages list them.
 using Keys = std::vector<std::string_view>;
 
@@ -292,20 +291,23 @@ class Reader {
     return result;
   }
 
-  // A vector of kDim finite components.
+  // A vector of 2 or 3 finite components (2D or 3D).
   std::optional<Field<Eigen::VectorXd>> vector(const toml::table& table, std::string_view path,
                                                std::string_view key) const {
     const toml::node* node = table.get(key);
     if (!node) return std::nullopt;
     std::string p = join_path(path, key);
     const auto* array = node->as_array();
-    if (!array) wrong_type(*node, p, fmt::format("an array of {} numbers, e.g. [0.0, -1.0]", kDim));
-    if (static_cast<int>(array->size()) != kDim) {
-      fail_at(line_of(*node), "{}: expected {} components [x, y], found {}", p, kDim,
-              array->size());
+    if (!array) {
+      wrong_type(*node, p, "an array of 2 or 3 numbers, e.g. [0.0, -1.0] or [0.0, 0.0, -1.0]");
     }
-    Eigen::VectorXd v(kDim);
-    for (int c = 0; c < kDim; ++c) {
+    const int n = static_cast<int>(array->size());
+    if (n != 2 && n != 3) {
+      fail_at(line_of(*node), "{}: expected 2 components [x, y] (2D) or 3 [x, y, z] (3D), found {}",
+              p, array->size());
+    }
+    Eigen::VectorXd v(n);
+    for (int c = 0; c < n; ++c) {
       v[c] = number_node(*array->get(static_cast<std::size_t>(c)),
                          index_path(p, static_cast<std::size_t>(c)))
                  .value;
@@ -379,10 +381,12 @@ Material Reader::read_material(const toml::table& root) const {
   m.density = rho.value;
   if (auto plane = choice(*t, p, "plane", {"stress", "strain"})) {
     m.plane = plane->value == "stress" ? Plane::Stress : Plane::Strain;
+    m.plane_line = plane->line;
   }
   if (auto thickness = number(*t, p, "thickness")) {
     check(*thickness, thickness->value > 0.0, "must be > 0 (m)");
     m.thickness = thickness->value;
+    m.thickness_line = thickness->line;
   }
   return m;
 }
@@ -397,21 +401,15 @@ Box Reader::read_box(const toml::table& t, const std::string& path) const {
     const std::string max_key = fmt::format("{}_max", name);
     auto lo = number(t, path, min_key);
     auto hi = number(t, path, max_key);
-    for (const auto* bound : {&lo, &hi}) {
-      if (*bound && axis >= kDim) {
-        fail_at((*bound)->line,
-                "{}: z bounds need a 3D mesh, and this version reads 2D scenes; "
-                "remove it",
-                (*bound)->path);
-      }
-    }
     if (lo && hi) check(*hi, hi->value >= lo->value, "must be >= {} ({})", min_key, lo->value);
     if (lo) box.min[axis] = lo->value;
     if (hi) box.max[axis] = hi->value;
     any = any || lo || hi;
   }
   if (!any) {
-    fail_at(line_of(t), "{}: an empty box; give at least one of x_min, x_max, y_min, y_max", path);
+    fail_at(line_of(t),
+            "{}: an empty box; give at least one of x_min, x_max, y_min, y_max (z_min, z_max in 3D)",
+            path);
   }
   return box;
 }
@@ -488,9 +486,10 @@ Load Reader::read_load(const toml::table& t, const std::string& path) const {
       value_key = "force";
       break;
   }
-  load.value = require(vector(t, path, value_key), t, path, value_key,
-                       fmt::format("{} = [0.0, -1.0]", value_key))
-                   .value;
+  auto value = require(vector(t, path, value_key), t, path, value_key,
+                       fmt::format("{} = [0.0, -1.0]", value_key));
+  load.value = std::move(value.value);
+  load.value_line = value.line;
   if (load.kind != Load::Kind::Gravity) load.where = read_selector(t, path);
   auto start = number(t, path, "start");
   auto end = number(t, path, "end", /*allow_infinity=*/true);

@@ -40,7 +40,7 @@ void check_finite(const Eigen::VectorXd& u, int step, double t) {
 
 }  // namespace
 
-FullSimStats simulate_full(const StvkFem<2>& fem, const std::vector<NodalLoad>& loads,
+FullSimStats simulate_full(const Fem& fem, const std::vector<NodalLoad>& loads,
                            const Scene& scene, const StepCallback& on_step,
                            const FullSimOptions& options) {
   const Integrator& in = scene.integrator;

@@ -10,7 +10,7 @@ namespace stvkc {
 namespace {
 
 // Newton on R(u) = target from u; false when it fails to converge (the caller cuts the step).
-bool newton(const StvkFem<2>& fem, const Eigen::VectorXd& target, Eigen::VectorXd& u,
+bool newton(const Fem& fem, const Eigen::VectorXd& target, Eigen::VectorXd& u,
             const StaticOptions& o, double scale, int& iterations, double& rel) {
   const DofMap& dofs = fem.dofs();
   Eigen::SimplicialLDLT<SparseMatrix> solver;
@@ -42,7 +42,7 @@ bool newton(const StvkFem<2>& fem, const Eigen::VectorXd& target, Eigen::VectorX
 
 }  // namespace
 
-StaticResult solve_static(const StvkFem<2>& fem, const Eigen::VectorXd& f_all,
+StaticResult solve_static(const Fem& fem, const Eigen::VectorXd& f_all,
                           const StaticOptions& o) {
   const DofMap& dofs = fem.dofs();
   const Eigen::VectorXd f = dofs.restrict(f_all);

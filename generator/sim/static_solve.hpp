@@ -21,7 +21,7 @@ struct StaticResult {
 };
 
 // f: the load over all DOFs.
-StaticResult solve_static(const StvkFem<2>& fem, const Eigen::VectorXd& f,
+StaticResult solve_static(const Fem& fem, const Eigen::VectorXd& f,
                           const StaticOptions& options = {});
 
 }  // namespace stvkc

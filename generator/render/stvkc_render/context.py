@@ -98,12 +98,35 @@ def build(model, form_requested, scalar, name):
             "basis_t": basis_t,
             "rest": [lit(v) for v in model.rest_positions],
             "elements": [str(v) for v in model.elements],
+            "surface": [str(v) for v in _boundary_triangles(model.elements)]
+            if model.dim == 3 else None,
         }
     if form == "unrolled":
         ctx["kernel"] = forms.unrolled_kernel(model, scalar)
     else:
         ctx["kernel"] = forms.table_kernel(model, scalar)
     return ctx
+
+
+def _boundary_triangles(tets):
+    """The faces of one tetrahedron only, outward, in stvk::boundary_surface<3>'s order (by sorted
+    vertex triple, ties by element order), flattened."""
+    faces = []
+    for e in range(len(tets) // 4):
+        a, b, c, d = tets[4 * e:4 * e + 4]
+        for f in ((a, c, b), (a, b, d), (a, d, c), (b, c, d)):
+            faces.append((tuple(sorted(f)), len(faces), f))
+    faces.sort()
+    out = []
+    i = 0
+    while i < len(faces):
+        j = i + 1
+        while j < len(faces) and faces[j][0] == faces[i][0]:
+            j += 1
+        if j - i == 1:
+            out.extend(faces[i][2])
+        i = j
+    return out
 
 
 def _basis_summary(basis):
