@@ -72,7 +72,10 @@ target_compile_definitions(stvkc_gen_cantilever6_portable PRIVATE STVK_PORTABLE_
 target_compile_definitions(stvkc_gen_cantilever_float_portable PRIVATE STVK_PORTABLE_KERNELS)
 stvk_add_model(stvkc_gen_lbracket6 SCENE ${PROJECT_SOURCE_DIR}/examples/lbracket/scene.toml SIZE 6
                NAME lbracket6)
-set(_stvkc_gen_models stvkc_golden_models stvkc_gen_cantilever_float
+# Tetrahedra: the 3D cantilever through the whole precompute, with its embedded surface.
+stvk_add_model(stvkc_gen_cantilever3d6 SCENE ${PROJECT_SOURCE_DIR}/examples/cantilever_3d/scene.toml
+               SIZE 6 NAME cantilever3d6)
+set(_stvkc_gen_models stvkc_golden_models stvkc_gen_cantilever3d6 stvkc_gen_cantilever_float
     stvkc_gen_cantilever6_unrolled stvkc_gen_cantilever6_unrolled_float
     stvkc_gen_cantilever6_table stvkc_gen_cantilever6_table_float stvkc_gen_lbracket6
     stvkc_gen_cantilever_portable stvkc_gen_cantilever_float_portable stvkc_gen_cantilever6_portable)

@@ -26,7 +26,7 @@ Problem small_problem() {
 
 TEST(Basis, StiffnessDerivativeMatchesFiniteDifferencesOfTheStiffness) {
   const Problem p = small_problem();
-  const StvkFem<2>& fem = *p.fem;
+  const Fem& fem = *p.fem;
   const int n = fem.mesh().num_dofs();
   Eigen::MatrixXd Psi(n, 2);
   Psi.col(0) = fem.dofs().expand(testing::random_vector(fem.num_free(), 0.01, 1));
@@ -50,7 +50,7 @@ TEST(Basis, StiffnessDerivativeMatchesFiniteDifferencesOfTheStiffness) {
 // Φ_ij is the mixed second derivative of the equilibrium u(a, b) under the load K0 (a ψ_i + b ψ_j).
 TEST(Basis, ModalDerivativesAreTheSecondOrderStaticResponse) {
   const Problem p = small_problem();
-  const StvkFem<2>& fem = *p.fem;
+  const Fem& fem = *p.fem;
   const SparseMatrix K0 = fem.rest_stiffness(), M = fem.mass();
   const Modes modes = linear_modes(K0, M, 3);
   const Eigen::MatrixXd Phi = modal_derivatives(fem, K0, modes.vectors);

@@ -5,12 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "cantilever/cantilever.hpp"  // golden: table, double, r = 20
+#include "cantilever3d6.hpp"  // precomputed from examples/cantilever_3d/scene.toml at build time
 #include "cantilever6_portable.hpp"
 #include "cantilever6_table.hpp"
 #include "cantilever6_table_float.hpp"
@@ -24,6 +27,7 @@
 #include "model/model_file.hpp"
 #include "reduced/reference_evaluator.hpp"
 #include "stvk/safe_newmark.hpp"
+#include "stvk/surface.hpp"
 
 namespace {
 
@@ -163,6 +167,44 @@ TEST(GeneratedModels, ScenePrecomputedAtBuildTimeMatchesItsModelFile) {
   const ReducedModel m = stvkc::read_model(std::string(STVKC_BINARY_DIR) +
                                            "/tests/stvkc_gen_lbracket6/lbracket6.json");
   expect_matches_reference<stvk::models::lbracket6::Model>(m, kDouble);
+}
+
+// Tetrahedra: the kernels do not depend on the dimension, the embedded mesh does.
+TEST(GeneratedModels, TetrahedralModelMatchesReferenceAndEmbedsItsSurface) {
+  using Model = stvk::models::cantilever3d6::Model;
+  const ReducedModel m = stvkc::read_model(std::string(STVKC_BINARY_DIR) +
+                                           "/tests/stvkc_gen_cantilever3d6/cantilever3d6.json");
+  ASSERT_EQ(m.dim, 3);
+  static_assert(Model::kDim == 3);
+  expect_matches_reference<Model>(m, kDouble);
+  expect_same_trajectory<Model>(m, kDouble);
+  ASSERT_EQ(Model::kNumTetrahedra, m.elements.cols());
+  ASSERT_EQ(Model::kNumVertices, m.rest_positions.cols());
+  // 30 × 3 × 3 cubes of six tetrahedra: 4 sides of 30 × 3 squares and 2 ends of 3 × 3, two
+  // triangles a square.
+  EXPECT_EQ(Model::kNumSurfaceTriangles, 2 * (4 * 30 * 3 + 2 * 3 * 3));
+  const auto surface = stvk::boundary_surface<3>(Model::tetrahedra(), Model::kNumTetrahedra);
+  EXPECT_EQ(surface.facets, std::vector<int>(Model::surface_triangles(),
+                                             Model::surface_triangles() +
+                                                 3 * Model::kNumSurfaceTriangles));
+  // Every surface triangle faces out of the box [0, 1] × [0, 0.1]²: its normal points away from
+  // the box's centre line through the triangle's centroid.
+  const double* X = Model::rest_positions();
+  for (int t = 0; t < Model::kNumSurfaceTriangles; ++t) {
+    const int* v = Model::surface_triangles() + 3 * t;
+    Eigen::Vector3d p[3];
+    for (int k = 0; k < 3; ++k) p[k] = Eigen::Map<const Eigen::Vector3d>(X + 3 * v[k]);
+    const Eigen::Vector3d n = (p[1] - p[0]).cross(p[2] - p[0]);
+    const Eigen::Vector3d c = (p[0] + p[1] + p[2]) / 3.0;
+    const Eigen::Vector3d axis(std::clamp(c.x(), 0.01, 0.99), 0.05, 0.05);
+    EXPECT_GT(n.dot(c - axis), 0.0) << "triangle " << t;
+  }
+  // u = U q, three components a vertex.
+  std::vector<double> q(Model::r), u(Model::kNumDofs);
+  for (int k = 0; k < Model::r; ++k) q[k] = 0.1 * (k + 1);
+  Model::displacement(q.data(), u.data());
+  const Eigen::VectorXd expect = m.U * Eigen::Map<const Eigen::VectorXd>(q.data(), Model::r);
+  EXPECT_LE(rel(Eigen::Map<const Eigen::VectorXd>(u.data(), Model::kNumDofs), expect), 1e-14);
 }
 
 TEST(GeneratedModels, SettingsComeFromTheScene) {

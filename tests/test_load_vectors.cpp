@@ -135,7 +135,7 @@ TEST(LoadVectors, BasisIsMassOrthonormalAndNested) {
 
 TEST(LoadVectors, LoadsWithoutAResponseOrWithARepeatedPatternAddNoVector) {
   const Problem p = make_problem(three_load_scene(5, false));
-  const StvkFem<2>& fem = *p.fem;
+  const Fem& fem = *p.fem;
   const Eigen::VectorXd f0 = fem.dofs().restrict(p.loads[0].force);
   const Eigen::VectorXd f1 = fem.dofs().restrict(p.loads[1].force);
   Eigen::MatrixXd forces(fem.num_free(), 4);
@@ -154,7 +154,7 @@ TEST(LoadVectors, LoadsWithoutAResponseOrWithARepeatedPatternAddNoVector) {
 
 TEST(LoadVectors, LoadDerivativesSolveTheModalDerivativeEquationWithTheirWeight) {
   const Problem p = make_problem(three_load_scene(5, true));
-  const StvkFem<2>& fem = *p.fem;
+  const Fem& fem = *p.fem;
   const SparseMatrix K0 = fem.rest_stiffness(), M = fem.mass();
   const Modes modes = linear_modes(K0, M, 3);
   Eigen::MatrixXd forces(fem.num_free(), 2);

@@ -3,6 +3,7 @@
 #include <Eigen/SparseCholesky>
 
 #include "common/error.hpp"
+#include "fem/element_materials.hpp"
 #include "mesh/mesh_check.hpp"
 #include "mesh/mesh_io.hpp"
 #include "scene/scene_dimension.hpp"
@@ -21,10 +22,11 @@ Problem make_problem(Scene scene) {
         scene.file.filename().string());
   const std::vector<int> fixed = fixed_dofs(mesh, scene);
   Problem p;
+  ElementMaterials em = element_materials(scene, mesh);
   if (mesh.dim == 3)
-    p.fem = std::make_unique<StvkFem<3>>(mesh, scene.material, fixed);
+    p.fem = std::make_unique<StvkFem<3>>(mesh, em.materials, em.element_material, fixed);
   else
-    p.fem = std::make_unique<StvkFem<2>>(mesh, scene.material, fixed);
+    p.fem = std::make_unique<StvkFem<2>>(mesh, em.materials, em.element_material, fixed);
   if (p.fem->num_free() == 0)
     fail("{}: every vertex is constrained; nothing can move", scene.file.filename().string());
   // Constraints that leave a rigid motion free (one fixed vertex: a rotation about it; a part of
@@ -33,13 +35,14 @@ Problem make_problem(Scene scene) {
   // the largest) for a rigid mode, and ≥ 1e-5 of it for the example scenes.
   {
     const SparseMatrix K0 = p.fem->rest_stiffness(), M = p.fem->mass();
-    if (!K0.coeffs().allFinite() || !M.coeffs().allFinite() || !(M.diagonal().minCoeff() > 0))
+    if (!K0.coeffs().allFinite() || !M.coeffs().allFinite() || !(M.diagonal().minCoeff() > 0)) {
+      const Material& m = em.materials.front();
       fail(
           "{}: the material's numbers overflow or underflow double precision (a non-finite "
           "stiffness or a zero mass from youngs_modulus = {}, density = {}, thickness = {}); "
           "check the units (SI: Pa, kg/m^3, m)",
-          scene.file.filename().string(), scene.material.youngs_modulus, scene.material.density,
-          scene.material.thickness);
+          scene.file.filename().string(), m.youngs_modulus, m.density, m.thickness);
+    }
     const Eigen::SimplicialLDLT<SparseMatrix> ldlt(K0);
     if (ldlt.info() != Eigen::Success ||
         !(ldlt.vectorD().minCoeff() > 1e-11 * ldlt.vectorD().maxCoeff()))

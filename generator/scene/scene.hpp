@@ -26,13 +26,14 @@ struct Box {
   std::optional<double> max[3];
 };
 
-// Exactly one of box, vertices, group selects a set of mesh vertices.
+// Exactly one of box, vertices, group, file selects a set of mesh vertices.
 struct VertexSelector {
-  enum class Kind { Box, Vertices, Group };
+  enum class Kind { Box, Vertices, Group, File };
   Kind kind = Kind::Box;
   Box box;
   std::vector<int> vertices;
   std::string group;
+  std::filesystem::path file;  // a Vega FEM .bou list, resolved against the scene folder
   int line = 0;  // line of the selecting key in the scene file, for messages (0 where unknown)
 };
 
@@ -47,6 +48,16 @@ struct Material {
   // Where the scene gave plane and thickness (0: not given), to refuse them on a 3D mesh.
   int plane_line = 0;
   int thickness_line = 0;
+  // False when the scene has no [material]: the mesh file's materials apply (Vega .veg).
+  bool given = true;
+};
+
+// [[materials]]: the elements of a mesh element group (a gmsh volume group, a Vega *SET) get
+// their own material; later entries win where groups overlap.
+struct GroupMaterial {
+  std::string group;
+  Material material;
+  int line = 0;  // of the group key
 };
 
 struct Load {
@@ -121,6 +132,7 @@ struct Scene {
   std::filesystem::path file;       // the scene file as given on the command line
   std::filesystem::path mesh_file;  // resolved against the scene folder
   Material material;
+  std::vector<GroupMaterial> group_materials;
   std::vector<VertexSelector> constraints;
   std::vector<Load> loads;
   Damping damping;

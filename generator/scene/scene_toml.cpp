@@ -33,8 +33,8 @@ namespace {
 using Keys = std::vector<std::string_view>;
 
 const Keys& root_keys() {
-  static const Keys keys = {"name",    "mesh",       "material", "constraints", "loads",
-                            "damping", "integrator", "basis",    "codegen"};
+  static const Keys keys = {"name",  "mesh",    "material",   "materials", "constraints",
+                            "loads", "damping", "integrator", "basis",     "codegen"};
   return keys;
 }
 
@@ -319,7 +319,12 @@ class Reader {
   std::filesystem::path read_mesh(const toml::table& root,
                                   const std::filesystem::path& scene_path) const;
   Material read_material(const toml::table& root) const;
-  VertexSelector read_selector(const toml::table& table, const std::string& path) const;
+  // Young's modulus, Poisson's ratio and density, all required.
+  Material read_elastic(const toml::table& t, std::string_view path) const;
+  GroupMaterial read_group_material(const toml::table& t, const std::string& path) const;
+  // scene_path resolves a file selector; empty where the caller takes no file (loads).
+  VertexSelector read_selector(const toml::table& table, const std::string& path,
+                               const std::filesystem::path& scene_path) const;
   Box read_box(const toml::table& box, const std::string& path) const;
   std::vector<int> read_vertex_list(const toml::node& node, const std::string& path) const;
   Load read_load(const toml::table& table, const std::string& path) const;
@@ -361,24 +366,15 @@ std::filesystem::path Reader::read_mesh(const toml::table& root,
 Material Reader::read_material(const toml::table& root) const {
   const toml::table* t = table(root, "", "material");
   if (!t) {
-    fail_at(line_of(root),
-            "missing required table [material] (add it with youngs_modulus, poisson_ratio and "
-            "density)");
+    // A mesh file may define the materials (Vega .veg); make_problem refuses the scene when its
+    // mesh has none.
+    Material m;
+    m.given = false;
+    return m;
   }
   const std::string_view p = "material";
   check_keys(*t, p, {"youngs_modulus", "poisson_ratio", "density", "plane", "thickness"});
-  Material m;
-  auto e =
-      require(number(*t, p, "youngs_modulus"), *t, p, "youngs_modulus", "youngs_modulus = 1.0e6");
-  check(e, e.value > 0.0, "must be > 0 (Young's modulus in Pa)");
-  m.youngs_modulus = e.value;
-  auto nu = require(number(*t, p, "poisson_ratio"), *t, p, "poisson_ratio", "poisson_ratio = 0.3");
-  check(nu, nu.value > -1.0 && nu.value < 0.5,
-        "must be in (-1, 0.5); 0.5 is incompressible, which StVK cannot represent");
-  m.poisson_ratio = nu.value;
-  auto rho = require(number(*t, p, "density"), *t, p, "density", "density = 1000.0");
-  check(rho, rho.value > 0.0, "must be > 0 (kg/m^3)");
-  m.density = rho.value;
+  Material m = read_elastic(*t, p);
   if (auto plane = choice(*t, p, "plane", {"stress", "strain"})) {
     m.plane = plane->value == "stress" ? Plane::Stress : Plane::Strain;
     m.plane_line = plane->line;
@@ -388,6 +384,33 @@ Material Reader::read_material(const toml::table& root) const {
     m.thickness = thickness->value;
     m.thickness_line = thickness->line;
   }
+  return m;
+}
+
+GroupMaterial Reader::read_group_material(const toml::table& t, const std::string& path) const {
+  check_keys(t, path, {"group", "youngs_modulus", "poisson_ratio", "density"});
+  GroupMaterial g;
+  auto group = require(string(t, path, "group"), t, path, "group", "group = \"tip\"");
+  check(group, !group.value.empty(), "must name an element group (volume group) of the mesh");
+  g.group = group.value;
+  g.line = group.line;
+  g.material = read_elastic(t, path);
+  return g;
+}
+
+Material Reader::read_elastic(const toml::table& t, std::string_view p) const {
+  Material m;
+  auto e =
+      require(number(t, p, "youngs_modulus"), t, p, "youngs_modulus", "youngs_modulus = 1.0e6");
+  check(e, e.value > 0.0, "must be > 0 (Young's modulus in Pa)");
+  m.youngs_modulus = e.value;
+  auto nu = require(number(t, p, "poisson_ratio"), t, p, "poisson_ratio", "poisson_ratio = 0.3");
+  check(nu, nu.value > -1.0 && nu.value < 0.5,
+        "must be in (-1, 0.5); 0.5 is incompressible, which StVK cannot represent");
+  m.poisson_ratio = nu.value;
+  auto rho = require(number(t, p, "density"), t, p, "density", "density = 1000.0");
+  check(rho, rho.value > 0.0, "must be > 0 (kg/m^3)");
+  m.density = rho.value;
   return m;
 }
 
@@ -430,17 +453,22 @@ std::vector<int> Reader::read_vertex_list(const toml::node& node, const std::str
   return vertices;
 }
 
-VertexSelector Reader::read_selector(const toml::table& t, const std::string& path) const {
+VertexSelector Reader::read_selector(const toml::table& t, const std::string& path,
+                                     const std::filesystem::path& scene_path) const {
+  const bool files = !scene_path.empty();
+  const Keys keys = files ? Keys{"box", "vertices", "group", "file"}
+                          : Keys{"box", "vertices", "group"};
+  const std::string one_of = fmt::format("{}", fmt::join(keys, ", "));
   std::vector<std::pair<int, std::string_view>> given;  // (line, key)
-  for (std::string_view key : {"box", "vertices", "group"}) {
+  for (std::string_view key : keys) {
     if (const toml::node* node = t.get(key)) given.emplace_back(line_of(*node), key);
   }
   if (given.empty()) {
-    fail_at(line_of(t), "{}: missing selector; give exactly one of box, vertices, group", path);
+    fail_at(line_of(t), "{}: missing selector; give exactly one of {}", path, one_of);
   }
   std::sort(given.begin(), given.end());
   if (given.size() > 1) {
-    fail_at(given[1].first, "{}: give exactly one of box, vertices, group (found {} and {})", path,
+    fail_at(given[1].first, "{}: give exactly one of {} (found {} and {})", path, one_of,
             given[0].second, given[1].second);
   }
   VertexSelector sel;
@@ -453,6 +481,14 @@ VertexSelector Reader::read_selector(const toml::table& t, const std::string& pa
   } else if (key == "vertices") {
     sel.kind = VertexSelector::Kind::Vertices;
     sel.vertices = read_vertex_list(*t.get("vertices"), p);
+  } else if (key == "file") {
+    sel.kind = VertexSelector::Kind::File;
+    auto file = *string(t, path, "file");
+    check(file, !file.value.empty(), "must name a vertex list file (Vega FEM .bou)");
+    check(file, std::filesystem::path(file.value).extension() == ".bou",
+          "must be a Vega FEM .bou file (1-based vertex indices); other list formats are not "
+          "read");
+    sel.file = scene_path.parent_path() / file.value;
   } else {
     sel.kind = VertexSelector::Kind::Group;
     auto group = *string(t, path, "group");
@@ -490,7 +526,7 @@ Load Reader::read_load(const toml::table& t, const std::string& path) const {
                        fmt::format("{} = [0.0, -1.0]", value_key));
   load.value = std::move(value.value);
   load.value_line = value.line;
-  if (load.kind != Load::Kind::Gravity) load.where = read_selector(t, path);
+  if (load.kind != Load::Kind::Gravity) load.where = read_selector(t, path, {});
   auto start = number(t, path, "start");
   auto end = number(t, path, "end", /*allow_infinity=*/true);
   if (start) load.start = start->value;
@@ -664,9 +700,11 @@ Scene Reader::read(const toml::table& root, const std::filesystem::path& scene_p
   scene.name = read_name(root);
   scene.mesh_file = read_mesh(root, scene_path);
   scene.material = read_material(root);
+  for (const auto& [t, path] : tables(root, "materials"))
+    scene.group_materials.push_back(read_group_material(*t, path));
   for (const auto& [t, path] : tables(root, "constraints")) {
-    check_keys(*t, path, {"box", "vertices", "group"}, "a constraint takes one of");
-    scene.constraints.push_back(read_selector(*t, path));
+    check_keys(*t, path, {"box", "vertices", "group", "file"}, "a constraint takes one of");
+    scene.constraints.push_back(read_selector(*t, path, scene_path));
   }
   for (const auto& [t, path] : tables(root, "loads")) scene.loads.push_back(read_load(*t, path));
   scene.damping = read_damping(root);
