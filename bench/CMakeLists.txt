@@ -10,6 +10,9 @@ endforeach()
 add_executable(convergence_table ${CMAKE_CURRENT_SOURCE_DIR}/convergence_table.cpp)
 target_link_libraries(convergence_table PRIVATE stvkc_core)
 target_compile_definitions(convergence_table PRIVATE STVKC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(convergence_table_3d ${CMAKE_CURRENT_SOURCE_DIR}/convergence_table_3d.cpp)
+target_link_libraries(convergence_table_3d PRIVATE stvkc_core)
+target_compile_definitions(convergence_table_3d PRIVATE STVKC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # This machine's FMA peak and cache/DRAM read bandwidth (one core), written as JSON for
 # bench_runtime's "fraction of limit", in the vectors of the table kernels: only with the native

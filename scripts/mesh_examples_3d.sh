@@ -12,3 +12,6 @@ for n in 1 2 3 4 6 8; do
 done
 cp examples/cantilever_3d/refine/beam_n3.msh examples/cantilever_3d/beam.msh
 mesh examples/gummy_bear/bear.geo -o examples/gummy_bear/bear.msh
+# The 3D precompute benchmark's mesh: 10 × 10 cells across, 84 along, 50,400 tetrahedra.
+mkdir -p examples/bench_3d
+mesh -setnumber n 10 -setnumber layers 84 examples/cantilever_3d/beam.geo -o examples/bench_3d/beam_50k.msh

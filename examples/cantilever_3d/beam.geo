@@ -1,7 +1,11 @@
-// A 1 m × 0.1 m × 0.1 m cantilever along x, meshed with structured tetrahedra: n cells across,
-// 10 n along. gmsh -3 -format msh22 -setnumber n 2 beam3d.geo -o beam_n2.msh
+// A 1 m × 0.1 m × 0.1 m cantilever along x, meshed with structured tetrahedra: n × n cells
+// across, `layers` (10 n unless given) along, six tetrahedra a cell. The meshes and how they are
+// made: scripts/mesh_examples_3d.sh.
 If (!Exists(n))
   n = 2;
+EndIf
+If (!Exists(layers))
+  layers = 10 * n;
 EndIf
 L = 1.0;
 h = 0.1;
@@ -17,7 +21,7 @@ Curve Loop(1) = {1, 2, 3, 4};
 Plane Surface(1) = {1};
 Transfinite Curve {1, 2, 3, 4} = n + 1;
 Transfinite Surface {1};
-out[] = Extrude {L, 0, 0} { Surface{1}; Layers{10 * n}; };
+out[] = Extrude {L, 0, 0} { Surface{1}; Layers{layers}; };
 Physical Surface("clamp") = {1};
 Physical Surface("tip") = {out[0]};
 Physical Volume("beam") = {out[1]};
