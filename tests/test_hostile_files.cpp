@@ -55,6 +55,12 @@ std::string scene(const std::string& mesh, const std::string& basis) {
 // The 2 × 1 grid as Triangle files (6 vertices, 4 triangles), clamped at x = 0.
 const char* kNode = "6 2 0 0\n1 0 0\n2 1 0\n3 2 0\n4 0 1\n5 1 1\n6 2 1\n";
 const char* kEle = "4 3 0\n1 1 2 5\n2 1 5 4\n3 2 3 6\n4 2 6 5\n";
+// One tetrahedron as TetGen files, and as a Vega file that includes its vertices and elements.
+const char* kTetNode = "4 3 0 0\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n";
+const char* kTetEle = "1 4 0\n1 1 2 3 4\n";
+const char* kVegPart =
+    "*VERTICES\n4 3 0 0\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n"
+    "*ELEMENTS\nTET\n1 4 0\n1 1 2 3 4\n";
 
 // One reader: the file it reads, the command that reaches it and that file's size limit.
 struct Reader {
@@ -69,6 +75,9 @@ const Reader kReaders[] = {
     {"gmsh", "beam.msh", "modes s.toml", kMaxMeshBytes},
     {"triangle_node", "grid.node", "modes t.toml", kMaxMeshBytes},
     {"triangle_ele", "grid.ele", "modes t.toml", kMaxMeshBytes},
+    {"tetgen_node", "tet.node", "modes g.toml", kMaxMeshBytes},
+    {"veg", "v.veg", "modes v.toml", kMaxMeshBytes},
+    {"veg_include", "part.veg", "modes v.toml", kMaxMeshBytes},
     {"basis", "u.txt", "precompute b.toml -o ub.json --quiet", kMaxBasisBytes},
     {"model_header", "m.json", "simulate s.toml --reduced --model m.json -o t.csv --quiet",
      kMaxModelHeaderBytes},
@@ -120,6 +129,12 @@ TEST_P(HostileFiles, RefusedWithWhatItIs) {
   spit(dir_ / "grid.node", kNode);
   spit(dir_ / "grid.ele", kEle);
   spit(dir_ / "t.toml", scene("grid.ele", "linear_modes = 2\nsize = 3\n"));
+  spit(dir_ / "tet.node", kTetNode);
+  spit(dir_ / "tet.ele", kTetEle);
+  spit(dir_ / "g.toml", scene("tet.ele", "linear_modes = 2\nsize = 3\n"));
+  spit(dir_ / "v.veg", "*INCLUDE part.veg\n");
+  spit(dir_ / "part.veg", kVegPart);
+  spit(dir_ / "v.toml", scene("v.veg", "linear_modes = 2\nsize = 3\n"));
   std::string rows;  // the grid's 12 DOFs, 2 vectors; vertices 1 and 4 (DOFs 0, 1, 6, 7) fixed
   for (int d = 0; d < 12; ++d)
     rows += (d == 0 || d == 1 || d == 6 || d == 7) ? "0 0\n" : fmt::format("{} {}\n", d, d % 3 + 1);

@@ -92,6 +92,7 @@ TEST(MeshCheck, FromFile) {
             "cw.msh:16: triangle 2 has zero area (vertices 0, 1, 4 are collinear); fix the mesh");
   mesh.elements.conservativeResize(3, 2);
   mesh.element_lines.resize(2);
+  mesh.element_groups.at("physical_1") = {0, 1};  // the physical surface without triangle 2
   check_mesh(mesh);
   Eigen::MatrixXi expected(3, 2);
   expected << 0, 0, 1, 2, 2, 3;  // (0, 2, 1) became (0, 1, 2)
@@ -228,6 +229,123 @@ TEST(MeshCheck, Tetrahedra) {
               "tet.msh: tetrahedron 0 has zero volume (vertices 0, 1, 2, 3 are coplanar); fix "
               "the mesh");
   }
+}
+
+// ---- 3D: the same checks on tetrahedra ---------------------------------------------------------
+
+// A 3D mesh as if read from t.veg with tetrahedron e on line 10 + e.
+Mesh make_mesh3d(const std::vector<std::array<double, 3>>& vertices,
+                 const std::vector<std::array<int, 4>>& tets) {
+  Mesh mesh;
+  mesh.dim = 3;
+  mesh.source = "t.veg";
+  mesh.vertices.resize(3, static_cast<int>(vertices.size()));
+  for (size_t v = 0; v < vertices.size(); ++v)
+    mesh.vertices.col(static_cast<int>(v)) << vertices[v][0], vertices[v][1], vertices[v][2];
+  mesh.elements.resize(4, static_cast<int>(tets.size()));
+  for (size_t e = 0; e < tets.size(); ++e) {
+    for (int a = 0; a < 4; ++a) mesh.elements(a, static_cast<int>(e)) = tets[e][a];
+    mesh.element_lines.push_back(10 + static_cast<int>(e));
+  }
+  return mesh;
+}
+
+// The unit corner and a fifth vertex beyond its slanted face (1, 2, 3): two positive tetrahedra.
+const std::vector<std::array<double, 3>> kCorner = {
+    {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}};
+
+TEST(MeshCheck3d, InvertedTetrahedraReorderedAndReported) {
+  Mesh mesh = make_mesh3d(kCorner, {{0, 1, 2, 3}, {1, 2, 4, 3}});
+  testing::internal::CaptureStderr();
+  check_mesh(mesh);
+  const std::string warning = testing::internal::GetCapturedStderr();
+  Eigen::MatrixXi expected(4, 2);
+  expected << 0, 1, 1, 2, 2, 3, 3, 4;  // (1, 2, 4, 3) became (1, 2, 3, 4)
+  EXPECT_EQ(mesh.elements, expected);
+  EXPECT_EQ(warning,
+            "stvkc: warning: t.veg:11: 1 of 2 tetrahedra were inverted (negative volume), "
+            "tetrahedron 1 first; they were reordered by swapping their last two vertices (a file "
+            "convention: nothing to do if the file's writer orders them so)\n");
+  // Checked again, nothing is left to reorder, so nothing is reported.
+  testing::internal::CaptureStderr();
+  check_mesh(mesh);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  // 2D stays silent about clockwise triangles, as it always was.
+  Mesh flat = make_mesh({{0, 0}, {1, 0}, {1, 1}}, {{0, 2, 1}});
+  testing::internal::CaptureStderr();
+  check_mesh(flat);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+}
+
+TEST(MeshCheck3d, ZeroVolumeTetrahedron) {
+  // Vertex 4 moved into the plane of the face (1, 2, 3).
+  std::vector<std::array<double, 3>> vertices = kCorner;
+  vertices[4] = {0.5, 0.5, 0};
+  EXPECT_EQ(error_of(make_mesh3d(vertices, {{0, 1, 2, 3}, {1, 2, 4, 0}})),
+            "t.veg:11: tetrahedron 1 has zero volume (vertices 1, 2, 4, 0 are coplanar); fix the "
+            "mesh");
+}
+
+TEST(MeshCheck3d, FaceSharedByThreeTetrahedra) {
+  // Apexes above, below and far above the face (0, 1, 2).
+  const Mesh mesh = make_mesh3d({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, -1}, {0, 0, 2}},
+                                {{0, 1, 2, 3}, {0, 2, 1, 4}, {0, 1, 2, 5}});
+  EXPECT_EQ(error_of(mesh),
+            "t.veg:10: the face with vertices 0, 1, 2 is shared by 3 tetrahedra (0, 1, 2); at "
+            "most two may share it, so the mesh overlaps itself; fix the mesh");
+}
+
+TEST(MeshCheck3d, OverlappingTetrahedra) {
+  // Both apexes above the face (0, 1, 2).
+  const Mesh mesh = make_mesh3d({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.2, 0.2, 2}},
+                                {{0, 1, 2, 3}, {0, 1, 2, 4}});
+  EXPECT_EQ(error_of(mesh),
+            "t.veg:11: tetrahedra 0 and 1 overlap (both lie on the same side of their shared face "
+            "with vertices 0, 1, 2); fix the mesh");
+}
+
+TEST(MeshCheck3d, DuplicateTetrahedron) {
+  EXPECT_EQ(error_of(make_mesh3d(kCorner, {{0, 1, 2, 3}, {1, 2, 3, 4}, {1, 0, 3, 2}})),
+            "t.veg:12: tetrahedron 2 has the same vertices (1, 0, 3, 2) as tetrahedron 0 (line "
+            "10); remove one of them");
+}
+
+TEST(MeshCheck3d, DuplicateVertices) {
+  // The second tetrahedron has its own copy (vertex 5) of vertex 1.
+  std::vector<std::array<double, 3>> vertices = kCorner;
+  vertices.push_back({1, 0, 0});
+  EXPECT_EQ(error_of(make_mesh3d(vertices, {{0, 1, 2, 3}, {5, 2, 3, 4}})),
+            "t.veg: vertices 1 and 5 are at the same position (1, 0, 0), so the mesh is split "
+            "there; merge them (in gmsh: Coherence Mesh) and fix the mesh");
+}
+
+TEST(MeshCheck3d, UnusedVerticesKept) {
+  Mesh mesh = make_mesh3d(kCorner, {{0, 1, 2, 3}});
+  check_mesh(mesh);
+  EXPECT_EQ(mesh.num_vertices(), 5);
+  EXPECT_EQ(unused_vertices(mesh), (std::vector<int>{4}));
+}
+
+TEST(MeshCheck3d, NonFiniteCoordinate) {
+  Mesh mesh = make_mesh3d(kCorner, {{0, 1, 2, 3}, {1, 2, 3, 4}});
+  mesh.vertices(2, 4) = std::nan("");
+  EXPECT_EQ(error_of(mesh), "t.veg: vertex 4 has a non-finite coordinate (nan); fix the mesh");
+}
+
+TEST(MeshCheck3d, ElementGroupsAndMaterialsChecked) {
+  Mesh mesh = make_mesh3d(kCorner, {{0, 1, 2, 3}, {1, 2, 3, 4}});
+  mesh.element_groups["tip"] = {1, 1, 0};
+  mesh.materials.resize(1);
+  mesh.element_material = {0, 0};
+  check_mesh(mesh);
+  EXPECT_EQ(mesh.element_groups.at("tip"), (std::vector<int>{0, 1}));
+  mesh.element_material = {0, 1};
+  EXPECT_EQ(error_of(mesh),
+            "t.veg:11: tetrahedron 1 has material 1, but the file defines 1; this is a bug in the "
+            "mesh reader");
+  mesh.element_material = {0, 0};
+  mesh.element_groups["bad"] = {2};
+  EXPECT_NE(error_of(mesh).find("element group 'bad' refers to tetrahedron 2"), std::string::npos);
 }
 
 }  // namespace

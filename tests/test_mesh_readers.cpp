@@ -12,7 +12,7 @@
 #include "mesh/mesh_gmsh.hpp"
 #include "mesh/mesh_io.hpp"
 #include "mesh/mesh_triangle.hpp"
-#include "test_temp_path.hpp"
+#include "mesh_test_files.hpp"
 
 namespace stvkc {
 namespace {
@@ -24,36 +24,6 @@ const fs::path kSource = STVKC_SOURCE_DIR;
 Mesh read_example(const std::string& relative) {
   return read_mesh(kSource / "examples" / relative, relative);
 }
-
-// A fresh folder per test for inline mesh files.
-class MeshFiles : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = test_temp_path(std::string("stvkc_") + info->test_suite_name() + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name, std::ios::binary) << text;
-    return dir_ / name;
-  }
-
-  // The message of the error reading `name` throws, or a failure if it does not throw.
-  std::string error_of(const std::string& name) const {
-    try {
-      read_mesh(dir_ / name, name);
-    } catch (const Error& e) {
-      return e.what();
-    }
-    ADD_FAILURE() << "reading " << name << " did not throw";
-    return {};
-  }
-
-  fs::path dir_;
-};
 
 void expect_same_geometry(const Mesh& a, const Mesh& b) {
   ASSERT_EQ(a.num_vertices(), b.num_vertices());
@@ -289,12 +259,6 @@ TEST_F(MeshFiles, GmshUnnamedTagInTwoDimensions) {
   EXPECT_EQ(mesh.groups.at("physical_2_dim2"), (std::vector<int>{0, 1, 2, 3}));
 }
 
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return text.replace(at, from.size(), to);
-}
-
 TEST_F(MeshFiles, GmshTruncated) {
   std::string text = kSquare41;
   write("cut.msh", text.substr(0, text.find("1 1 0 0.5 0.5")));
@@ -505,10 +469,25 @@ TEST_F(MeshFiles, TriangleNumberingAndCoordinates) {
             std::string::npos)
       << message;
 
+  write("four.node", "4 4 0 0\n1 0 0 0 0\n2 1 0 0 0\n3 1 1 0 0\n4 0 1 0 0\n");
+  write("four.ele", kEle1);
+  message = error_of("four.node");
+  EXPECT_NE(message.find("four.node:1: the dimension is 4; a .node file is 2D (Triangle) or 3D "
+                         "(TetGen)"),
+            std::string::npos)
+      << message;
+  // read_triangle itself still refuses a 3D .node file.
   write("three.node", "4 3 0 0\n1 0 0 0\n2 1 0 0\n3 1 1 0\n4 0 1 0\n");
   write("three.ele", kEle1);
-  message = error_of("three.node");
-  EXPECT_NE(message.find("three.node:1: the dimension is 3"), std::string::npos) << message;
+  try {
+    read_triangle(dir_ / "three.node", "three.node");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("three.node:1: the dimension is 3; Triangle meshes are "
+                                         "2D"),
+              std::string::npos)
+        << e.what();
+  }
 
   write("word.node", replaced(kNode1, "3 1 1 7.5 1", "3 1 one 7.5 1"));
   write("word.ele", kEle1);

@@ -12,6 +12,9 @@ inline constexpr int kMaxSteps = 10'000'000;
 inline constexpr int kMaxNewtonIterations = 100;       // integrator.newton_iterations (reduced)
 inline constexpr int kMaxFullNewtonIterations = 1000;  // integrator.max_newton_iterations
 inline constexpr int kMaxSubsteps = 1024;              // integrator.max_substeps (safe step)
+// Nesting of Vega *INCLUDE files: a real mesh includes a file or two; deeper is a mistake (a file
+// that includes itself under another name ends here too, after the cycle check).
+inline constexpr int kMaxIncludeDepth = 16;
 
 // The estimated memory of a precompute (C4, C3 and the blocks they are made from), and the
 // estimated size of a trajectory CSV, above which a command refuses to start.

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common/error.hpp"
+#include "common/warning.hpp"
 
 namespace stvkc {
 namespace {
@@ -110,18 +111,30 @@ void check_indices(const Mesh& mesh) {
     }
 }
 
-// Rejects degenerate elements and reorients clockwise ones.
+// Rejects degenerate elements and reorients clockwise (inverted) ones. In 3D the count is
+// reported: the orientation of a tetrahedron is a file convention that differs between writers,
+// but a mesh with only some of them inverted is worth a look. 2D stays silent, as it always was.
 void check_orientation(Mesh& mesh, double h) {
   const double tolerance = 1e-12 * std::pow(h, mesh.dim);
   const int last = mesh.dim, before_last = mesh.dim - 1;
+  int reordered = 0, first = -1;
   for (int e = 0; e < mesh.num_elements(); ++e) {
     const double measure = signed_measure(mesh, e);
     if (!(std::abs(measure) > tolerance))
       fail("{}: {} {} has zero {} (vertices {} are {}); fix the mesh", where(mesh, e),
            element_word(mesh.dim), e, mesh.dim == 2 ? "area" : "volume", vertex_list(mesh, e),
            mesh.dim == 2 ? "collinear" : "coplanar");
-    if (measure < 0) std::swap(mesh.elements(before_last, e), mesh.elements(last, e));
+    if (measure < 0) {
+      std::swap(mesh.elements(before_last, e), mesh.elements(last, e));
+      if (reordered++ == 0) first = e;
+    }
   }
+  if (mesh.dim == 3 && reordered > 0)
+    warn(
+        "{}: {} of {} tetrahedra were inverted (negative volume), tetrahedron {} first; they were "
+        "reordered by swapping their last two vertices (a file convention: nothing to do if the "
+        "file's writer orders them so)",
+        where(mesh, first), reordered, mesh.num_elements(), first);
 }
 
 void check_duplicate_elements(const Mesh& mesh) {
@@ -146,15 +159,15 @@ void check_duplicate_elements(const Mesh& mesh) {
     }
 }
 
-// Each facet (edge in 2D, face in 3D) borders at most two elements, and in 2D the two
-// counter-clockwise triangles along an interior edge run it in opposite directions; otherwise
-// the elements overlap.
+// Each facet (edge in 2D, face in 3D) borders at most two elements, and the two positively
+// oriented elements along an interior facet induce opposite orientations on it (in 2D: run the
+// edge in opposite directions); otherwise the elements overlap.
 void check_facets(const Mesh& mesh) {
   const int n = static_cast<int>(mesh.elements.rows());
   struct Facet {
     std::array<int, 3> key;  // sorted vertices, kPad padded
     int element;
-    bool forward;  // 2D: the triangle runs the edge from key[0] to key[1]
+    bool forward;  // the element's boundary orientation of the facet agrees with the sorted order
     bool operator<(const Facet& o) const {
       return std::tie(key, element) < std::tie(o.key, o.element);
     }
@@ -167,12 +180,12 @@ void check_facets(const Mesh& mesh) {
       int m = 0;
       for (int a = 0; a < n; ++a)
         if (a != skip) key[m++] = mesh.elements(a, e);
-      bool forward = true;
-      if (mesh.dim == 2) {
-        // The edge opposite vertex `skip` runs from vertex skip+1 to skip+2 (mod 3).
-        const int from = mesh.elements((skip + 1) % 3, e);
-        forward = from == std::min(key[0], key[1]);
-      }
+      // The boundary of (v0 ... vd) is the sum of (-1)^skip (the facet without v_skip, in order):
+      // its orientation relative to the sorted order is that sign times the parity of the sort.
+      bool forward = skip % 2 == 0;
+      for (int a = 0; a < m; ++a)
+        for (int b = a + 1; b < m; ++b)
+          if (key[a] > key[b]) forward = !forward;
       std::sort(key.begin(), key.end());
       facets.push_back({key, e, forward});
     }
@@ -193,12 +206,10 @@ void check_facets(const Mesh& mesh) {
           where(mesh, elements.front()), facet_name, elements.size(), element_words(mesh.dim),
           fmt::join(elements, ", "));
     }
-    if (mesh.dim == 2 && end - begin == 2 && facets[begin].forward == facets[begin + 1].forward)
-      fail(
-          "{}: triangles {} and {} overlap (both lie on the same side of their shared {}); fix "
-          "the mesh",
-          where(mesh, facets[begin + 1].element), facets[begin].element, facets[begin + 1].element,
-          facet_name);
+    if (end - begin == 2 && facets[begin].forward == facets[begin + 1].forward)
+      fail("{}: {} {} and {} overlap (both lie on the same side of their shared {}); fix the mesh",
+           where(mesh, facets[begin + 1].element), element_words(mesh.dim), facets[begin].element,
+           facets[begin + 1].element, facet_name);
     begin = end;
   }
 }
@@ -250,6 +261,30 @@ void check_duplicate_vertices(const Mesh& mesh, const std::vector<std::array<int
   }
 }
 
+// Element groups and the file's materials refer to elements by index, as groups to vertices.
+void check_element_groups(Mesh& mesh) {
+  for (auto& [name, elements] : mesh.element_groups) {
+    std::sort(elements.begin(), elements.end());
+    elements.erase(std::unique(elements.begin(), elements.end()), elements.end());
+    if (!elements.empty() && (elements.front() < 0 || elements.back() >= mesh.num_elements()))
+      fail(
+          "{}: element group '{}' refers to {} {}, but the mesh has {} (0 to {}); this is a bug "
+          "in the mesh reader",
+          mesh.source, name, element_word(mesh.dim),
+          elements.front() < 0 ? elements.front() : elements.back(), mesh.num_elements(),
+          mesh.num_elements() - 1);
+  }
+  if (mesh.element_material.empty()) return;
+  const int num_materials = static_cast<int>(mesh.materials.size());
+  if (static_cast<int>(mesh.element_material.size()) != mesh.num_elements())
+    fail("{}: {} element materials for {} elements; this is a bug in the mesh reader", mesh.source,
+         mesh.element_material.size(), mesh.num_elements());
+  for (int e = 0; e < mesh.num_elements(); ++e)
+    if (mesh.element_material[e] < 0 || mesh.element_material[e] >= num_materials)
+      fail("{}: {} {} has material {}, but the file defines {}; this is a bug in the mesh reader",
+           where(mesh, e), element_word(mesh.dim), e, mesh.element_material[e], num_materials);
+}
+
 void check_groups(Mesh& mesh) {
   for (auto& [name, vertices] : mesh.groups) {
     std::sort(vertices.begin(), vertices.end());
@@ -278,6 +313,7 @@ void check_mesh(Mesh& mesh) {
   check_facets(mesh);
   check_duplicate_vertices(mesh, edges, h);
   check_groups(mesh);
+  check_element_groups(mesh);
 }
 
 double mesh_size(const Mesh& mesh) {

@@ -21,10 +21,23 @@
 namespace stvkc {
 namespace {
 
-constexpr int kPoint = 15, kLine = 1, kTriangle = 2;
+constexpr int kPoint = 15, kLine = 1, kTriangle = 2, kTetrahedron = 4;
 
-int nodes_per_element(int type) { return type == kPoint ? 1 : type == kLine ? 2 : 3; }
-int element_dim(int type) { return type == kPoint ? 0 : type == kLine ? 1 : 2; }
+bool supported(int type) {
+  return type == kPoint || type == kLine || type == kTriangle || type == kTetrahedron;
+}
+int nodes_per_element(int type) {
+  return type == kPoint ? 1 : type == kLine ? 2 : type == kTriangle ? 3 : 4;
+}
+int element_dim(int type) {
+  return type == kPoint ? 0 : type == kLine ? 1 : type == kTriangle ? 2 : 3;
+}
+// The volume types besides the 4-node tetrahedron: hexahedra, prisms, pyramids and the higher
+// orders of all four (gmsh's numbering).
+bool other_volume_type(int type) {
+  static constexpr int kVolumes[] = {5, 6, 7, 11, 12, 13, 14, 17, 18, 19, 29, 30, 31, 92, 93};
+  return std::find(std::begin(kVolumes), std::end(kVolumes), type) != std::end(kVolumes);
+}
 
 std::string type_name(int type) {
   static const std::map<int, std::string> names = {{3, "4-node quadrangle"},
@@ -36,6 +49,13 @@ std::string type_name(int type) {
                                                    {9, "6-node second-order triangle"},
                                                    {10, "9-node second-order quadrangle"},
                                                    {11, "10-node second-order tetrahedron"},
+                                                   {12, "27-node second-order hexahedron"},
+                                                   {13, "18-node second-order prism"},
+                                                   {14, "14-node second-order pyramid"},
+                                                   {17, "20-node second-order hexahedron"},
+                                                   {18, "15-node second-order prism"},
+                                                   {19, "13-node second-order pyramid"},
+                                                   {29, "20-node third-order tetrahedron"},
                                                    {16, "8-node second-order quadrangle"},
                                                    {20, "9-node third-order incomplete triangle"},
                                                    {21, "10-node third-order triangle"},
@@ -387,6 +407,13 @@ class GmshReader {
   }
 
   [[noreturn]] void unsupported_type(int line, int type, const std::string& which) {
+    if (other_volume_type(type))
+      in_.error(line, fmt::format("{} has gmsh type {} ({}); in 3D stvkc reads 4-node tetrahedra "
+                                  "(type 4), with triangles (2), lines (1) and points (15) for "
+                                  "physical groups: remesh the volume with first-order tetrahedra "
+                                  "only (Mesh.ElementOrder = 1, no Recombine3DAll, no "
+                                  "transfinite or extruded hexahedra and prisms)",
+                                  which, type, type_name(type)));
     in_.error(line, fmt::format("{} has gmsh type {} ({}); stvkc reads 3-node triangles (type 2), "
                                 "with lines (type 1) and points (type 15) for physical groups: "
                                 "remesh with first-order triangles (Mesh.ElementOrder = 1, no "
@@ -422,23 +449,30 @@ class GmshReader {
                 "a line); fix the file or re-save it from gmsh");
   }
 
-  void add_triangle(const std::vector<int>& nodes, int line) {
-    triangles_.push_back({nodes[0], nodes[1], nodes[2]});
-    triangle_lines_.push_back(line);
+  // Keeps a triangle or tetrahedron (which of them are the elements is known once all are read);
+  // returns its index among those of its type.
+  int add_simplex(int type, const std::vector<int>& nodes, int line) {
+    const bool tet = type == kTetrahedron;
+    auto& simplices = tet ? tetrahedra_ : triangles_;
+    simplices.push_back({nodes[0], nodes[1], nodes[2], tet ? nodes[3] : -1});
+    (tet ? tetrahedron_lines_ : triangle_lines_).push_back(line);
+    return static_cast<int>(simplices.size()) - 1;
   }
 
   void read_elements_22() {
     const int count = in_.next_count("the number of elements");
     const int header_line = in_.mark_header();
     // gmsh 2.2 repeats an element once per physical group it belongs to.
-    std::map<std::pair<std::array<int, 3>, int>, int> seen;  // (nodes, elementary) -> physical
+    struct Seen {
+      int physical, index;
+    };
+    std::map<std::pair<std::array<int, 4>, int>, Seen> seen;  // (nodes, elementary) -> first
     for (int i = 0; i < count; ++i) {
       const long long tag = in_.next_int("an element tag");
       const int line = in_.line();
       check_element_starts_line(line);
       const int type = static_cast<int>(in_.next_int("the element type"));
-      if (type != kPoint && type != kLine && type != kTriangle)
-        unsupported_type(line, type, fmt::format("element {}", tag));
+      if (!supported(type)) unsupported_type(line, type, fmt::format("element {}", tag));
       const int num_tags = in_.next_count("the number of element tags");
       std::vector<long long> tags;  // grown, not sized from a possibly damaged count
       for (int t = 0; t < num_tags; ++t) tags.push_back(in_.next_int("an element tag"));
@@ -449,10 +483,15 @@ class GmshReader {
         auto& group = group_nodes_[{element_dim(type), physical}];
         group.insert(group.end(), nodes.begin(), nodes.end());
       }
-      if (type != kTriangle) continue;
-      const auto key = std::make_pair(std::array<int, 3>{nodes[0], nodes[1], nodes[2]}, elementary);
-      const auto [it, inserted] = seen.emplace(key, physical);
-      if (inserted || it->second == physical) add_triangle(nodes, line);
+      if (type != kTriangle && type != kTetrahedron) continue;
+      const auto key = std::make_pair(
+          std::array<int, 4>{nodes[0], nodes[1], nodes[2], type == kTetrahedron ? nodes[3] : -1},
+          elementary);
+      const auto [it, inserted] = seen.emplace(key, Seen{physical, 0});
+      if (inserted || it->second.physical == physical)
+        it->second.index = add_simplex(type, nodes, line);
+      if (physical != 0)
+        group_simplices_[{element_dim(type), physical}].push_back(it->second.index);
     }
     in_.expect_end("$Elements", header_line);
   }
@@ -470,7 +509,7 @@ class GmshReader {
       const int entity = static_cast<int>(in_.next_int("the element block's entity tag"));
       const int type = static_cast<int>(in_.next_int("the element type"));
       const int count = in_.next_count("the number of elements in the block");
-      if (type != kPoint && type != kLine && type != kTriangle)
+      if (!supported(type))
         unsupported_type(block_line, type, fmt::format("the element block of entity {}", entity));
       total += count;
       if (total > num_elements)
@@ -479,13 +518,15 @@ class GmshReader {
                                           "or re-save the file from gmsh",
                                           num_elements, header_line));
       auto& block_nodes = entity_nodes_[{dim, entity}];
+      auto& block_simplices = entity_simplices_[{dim, entity}];
       for (int i = 0; i < count; ++i) {
         const long long tag = in_.next_int("an element tag");
         const int line = in_.line();
         check_element_starts_line(line);
         const auto nodes = read_element_nodes(tag, type, line);
         block_nodes.insert(block_nodes.end(), nodes.begin(), nodes.end());
-        if (type == kTriangle) add_triangle(nodes, line);
+        if (type == kTriangle || type == kTetrahedron)
+          block_simplices.push_back(add_simplex(type, nodes, line));
       }
     }
     if (total != num_elements)
@@ -508,52 +549,76 @@ class GmshReader {
     for (size_t i = 0; i < z_.size(); ++i)
       if (std::abs(z_[i] - z_[0]) > tolerance)
         in_.error(node_lines_[i],
-                  fmt::format("node {} has z = {} but node {} (line {}) has z = {}; stvkc meshes "
-                              "are 2D, so every node must lie in one plane z = const: mesh the "
-                              "geometry in the xy plane",
+                  fmt::format("node {} has z = {} but node {} (line {}) has z = {}; a mesh of "
+                              "triangles is 2D, so every node must lie in one plane z = const: "
+                              "mesh the geometry in the xy plane (or, for a 3D body, its volume "
+                              "with tetrahedra)",
                               node_tags_[i], z_[i], node_tags_[0], node_lines_[0], z_[0]));
   }
 
+  // Any tetrahedron makes the mesh 3D: its elements are the tetrahedra, and triangles, like
+  // lines and points, only bring their vertices to physical groups.
   Mesh finish() {
-    check_planar();
     Mesh mesh;
-    mesh.dim = 2;
+    mesh.dim = tetrahedra_.empty() ? 2 : 3;
+    const int dim = mesh.dim;
+    if (dim == 2) check_planar();
     mesh.source = in_.name();
     const int nv = static_cast<int>(x_.size());
-    mesh.vertices.resize(2, nv);
-    for (int v = 0; v < nv; ++v) mesh.vertices.col(v) << x_[v], y_[v];
-    const int ne = static_cast<int>(triangles_.size());
-    mesh.elements.resize(3, ne);
+    mesh.vertices.resize(dim, nv);
+    for (int v = 0; v < nv; ++v) {
+      mesh.vertices(0, v) = x_[v];
+      mesh.vertices(1, v) = y_[v];
+      if (dim == 3) mesh.vertices(2, v) = z_[v];
+    }
+    const auto& simplices = dim == 3 ? tetrahedra_ : triangles_;
+    const int ne = static_cast<int>(simplices.size());
+    mesh.elements.resize(dim + 1, ne);
     for (int e = 0; e < ne; ++e)
-      for (int a = 0; a < 3; ++a) mesh.elements(a, e) = triangles_[e][a];
-    mesh.element_lines = triangle_lines_;
+      for (int a = 0; a <= dim; ++a) mesh.elements(a, e) = simplices[e][a];
+    mesh.element_lines = dim == 3 ? tetrahedron_lines_ : triangle_lines_;
 
     // In 4.1 the elements carry their entity; entities carry the physical tags.
     for (const auto& [entity, physicals] : entity_physicals_) {
       const auto nodes = entity_nodes_.find(entity);
+      const auto simplices = entity_simplices_.find(entity);
       for (int physical : physicals) {
         auto& group = group_nodes_[{entity.first, physical}];
         if (nodes != entity_nodes_.end())
           group.insert(group.end(), nodes->second.begin(), nodes->second.end());
+        if (simplices != entity_simplices_.end()) {
+          auto& elements = group_simplices_[{entity.first, physical}];
+          elements.insert(elements.end(), simplices->second.begin(), simplices->second.end());
+        }
       }
     }
     for (const auto& [key, name] : physical_names_) group_nodes_[key];
 
     std::map<int, std::set<int>> dims_of_tag;
     for (const auto& [key, nodes] : group_nodes_) dims_of_tag[key.second].insert(key.first);
-    for (auto& [key, nodes] : group_nodes_) {
+    const auto group_name = [&](const GroupKey& key) {
       const auto named = physical_names_.find(key);
-      const std::string name = named != physical_names_.end() ? named->second
-                               : dims_of_tag[key.second].size() > 1
-                                   ? fmt::format("physical_{}_dim{}", key.second, key.first)
-                                   : fmt::format("physical_{}", key.second);
-      auto& group = mesh.groups[name];
+      return named != physical_names_.end() ? named->second
+             : dims_of_tag[key.second].size() > 1
+                 ? fmt::format("physical_{}_dim{}", key.second, key.first)
+                 : fmt::format("physical_{}", key.second);
+    };
+    for (auto& [key, nodes] : group_nodes_) {
+      auto& group = mesh.groups[group_name(key)];
       group.insert(group.end(), nodes.begin(), nodes.end());
+      // Groups of the mesh's own dimension are element sets too (a named one may be empty).
+      if (key.first == dim) {
+        auto& elements = mesh.element_groups[group_name(key)];
+        const auto simplices = group_simplices_.find(key);
+        if (simplices != group_simplices_.end())
+          elements.insert(elements.end(), simplices->second.begin(), simplices->second.end());
+      }
     }
-    for (auto& [name, group] : mesh.groups) {
-      std::sort(group.begin(), group.end());
-      group.erase(std::unique(group.begin(), group.end()), group.end());
-    }
+    for (auto* groups : {&mesh.groups, &mesh.element_groups})
+      for (auto& [name, group] : *groups) {
+        std::sort(group.begin(), group.end());
+        group.erase(std::unique(group.begin(), group.end()), group.end());
+      }
     return mesh;
   }
 
@@ -564,12 +629,15 @@ class GmshReader {
   std::map<EntityKey, std::vector<int>> entity_physicals_;
   std::map<EntityKey, std::vector<int>> entity_nodes_;  // 4.1: nodes of the entity's blocks
   std::map<GroupKey, std::vector<int>> group_nodes_;
+  // Indices among the triangles or tetrahedra: of each 4.1 entity's blocks, of each group.
+  std::map<EntityKey, std::vector<int>> entity_simplices_;
+  std::map<GroupKey, std::vector<int>> group_simplices_;
   std::unordered_map<long long, int> node_index_;
   std::vector<double> x_, y_, z_;
   std::vector<int> node_lines_;
   std::vector<long long> node_tags_;
-  std::vector<std::array<int, 3>> triangles_;
-  std::vector<int> triangle_lines_;
+  std::vector<std::array<int, 4>> triangles_, tetrahedra_;  // a triangle's 4th vertex is -1
+  std::vector<int> triangle_lines_, tetrahedron_lines_;
 };
 
 }  // namespace
