@@ -31,14 +31,16 @@ inline const std::vector<int>& refinements() {
   return n;
 }
 
-enum class Shape { BendingY, BendingZ, Torsion, Axial };
+// Bending modes come in pairs, one frequency for both directions by theory (a square section).
+// On these meshes every cross-section triangle has the same diagonal, which makes the section's
+// stiffness anisotropic: each pair splits into a lower and an upper mode that bend along the
+// square's diagonals (measured: the angle column of bench/convergence_table_3d).
+enum class Shape { Bending, Torsion, Axial };
 
 inline const char* shape_name(Shape s) {
   switch (s) {
-    case Shape::BendingY:
-      return "bending y";
-    case Shape::BendingZ:
-      return "bending z";
+    case Shape::Bending:
+      return "bending";
     case Shape::Torsion:
       return "torsion";
     case Shape::Axial:
@@ -103,8 +105,10 @@ inline Scene beam_scene(const std::string& source_dir, int n) {
 
 struct Mode {
   double hz = 0;
-  Shape shape = Shape::BendingY;
+  Shape shape = Shape::Bending;
   double share = 0;  // the part of the mode's squared displacement its shape accounts for
+  // Bending: the direction the section moves, in degrees from y towards z, in [0, 180).
+  double angle_deg = 0;
 };
 
 struct Result {
@@ -116,12 +120,14 @@ struct Result {
 };
 
 // The shape of a mode from how its squared displacement splits: along x (axial), the rotation
-// about the beam's axis (torsion: u ⟂ (y, z) − centre), and what is left along y and along z.
+// about the beam's axis (torsion: u ⟂ (y, z) − centre), and what is left in the section's plane
+// (bending, in the direction of the largest (u_y, u_z) second moment).
 inline Mode classify(const Eigen::MatrixXd& X, const Eigen::VectorXd& u, double hz) {
-  double along[3] = {0, 0, 0}, twist = 0, total = 0;
+  double along[3] = {0, 0, 0}, twist = 0, total = 0, yz = 0;
   for (Eigen::Index v = 0; v < X.cols(); ++v) {
     const Eigen::Vector3d d = u.segment<3>(3 * v);
     for (int c = 0; c < 3; ++c) along[c] += d[c] * d[c];
+    yz += d[1] * d[2];
     const Eigen::Vector2d r(X(1, v) - 0.5 * kSide, X(2, v) - 0.5 * kSide);
     if (r.norm() > 1e-12) {
       const double t = (-r[1] * d[1] + r[0] * d[2]) / r.norm();
@@ -137,10 +143,11 @@ inline Mode classify(const Eigen::MatrixXd& X, const Eigen::VectorXd& u, double 
     m.shape = Shape::Axial, m.share = sx;
   } else if (st > 0.5) {
     m.shape = Shape::Torsion, m.share = st;
-  } else if (sy >= sz) {
-    m.shape = Shape::BendingY, m.share = sy;
   } else {
-    m.shape = Shape::BendingZ, m.share = sz;
+    m.shape = Shape::Bending, m.share = sy + sz;
+    // The principal axis of [[Σu_y², Σu_y u_z], [Σu_y u_z, Σu_z²]].
+    double a = 0.5 * std::atan2(2.0 * yz, along[1] - along[2]) * 180.0 / std::numbers::pi;
+    m.angle_deg = a < 0 ? a + 180.0 : a;
   }
   return m;
 }

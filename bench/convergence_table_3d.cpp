@@ -34,17 +34,18 @@ int main(int argc, char** argv) {
     for (int n : refinements()) rows.push_back(compute(source_dir, n));
     std::vector<Column> columns;
     for (int k = 0; k < kBendingOrders; ++k) {
-      columns.push_back({fmt::format("B{} y", k + 1), Shape::BendingY, k, bending_theory(k + 1)});
-      columns.push_back({fmt::format("B{} z", k + 1), Shape::BendingZ, k, bending_theory(k + 1)});
+      columns.push_back({fmt::format("B{} lower", k + 1), Shape::Bending, 2 * k, bending_theory(k + 1)});
+      columns.push_back({fmt::format("B{} upper", k + 1), Shape::Bending, 2 * k + 1, bending_theory(k + 1)});
     }
     columns.push_back({"T1", Shape::Torsion, 0, torsion_theory(1)});
     columns.push_back({"A1", Shape::Axial, 0, axial_theory(1)});
 
     fmt::print(
         "Natural frequencies (Hz) of the 3D cantilever (linear tetrahedra), computed vs theory "
-        "(% error): bending in y and z against Euler-Bernoulli, torsion T1 against Saint-Venant "
-        "(J = 0.1406 a⁴), axial A1 against a clamped-free rod. A mode's shape is read from its "
-        "displacement; '—' where the first {} modes hold none of that shape.\n\n",
+        "(% error): the two modes of each bending pair (lower, upper) against Euler-Bernoulli, "
+        "torsion T1 against Saint-Venant (J = 0.1406 a⁴), axial A1 against a clamped-free rod. "
+        "A mode's shape is read from its displacement; '—' where the first {} modes hold none of "
+        "that shape.\n\n",
         kModes);
     fmt::print("| cells across | tetrahedra | DOFs |");
     for (const Column& c : columns) fmt::print(" {} |", c.label);
@@ -75,7 +76,26 @@ int main(int argc, char** argv) {
         fmt::print(" — |");
       }
     }
-    fmt::print("\n\nRatio of successive differences (4 means second order in h):\n\n| meshes |");
+    fmt::print("\n");
+    fmt::print("\nBending directions (degrees from y towards z) of the lower and upper mode of each "
+               "pair; the section is square, so theory has no preferred direction:\n\n"
+               "| cells across |");
+    for (int k = 0; k < kBendingOrders; ++k) fmt::print(" B{} lower | B{} upper |", k + 1, k + 1);
+    fmt::print("\n| ---: |");
+    for (int k = 0; k < 2 * kBendingOrders; ++k) fmt::print(" ---: |");
+    fmt::print("\n");
+    for (const Result& r : rows) {
+      fmt::print("| {} |", r.n);
+      for (int k = 0; k < 2 * kBendingOrders; ++k) {
+        const Mode* m = nth(r, Shape::Bending, k);
+        if (m)
+          fmt::print(" {:.1f} |", m->angle_deg);
+        else
+          fmt::print(" — |");
+      }
+      fmt::print("\n");
+    }
+    fmt::print("\nRatio of successive differences (4 means second order in h):\n\n| meshes |");
     for (const Column& c : columns) fmt::print(" {} |", c.label);
     fmt::print(" tip |\n| --- |");
     for (size_t i = 0; i <= columns.size(); ++i) fmt::print(" ---: |");

@@ -262,7 +262,7 @@ FullRun run_full(const MaterialSetup& m, double dt, double level, Scheme scheme)
         *m.problem.fem, loads, scene,
         [&](int step, double, const Eigen::VectorXd& u) {
           run.u.push_back(u);
-          run.strain.add(strain_stats(*m.problem.fem, u));
+          run.strain.add(strain_stats(dynamic_cast<const StvkFem<2>&>(*m.problem.fem), u));
           (void)step;
         },
         o);
@@ -445,7 +445,7 @@ StaticResult2 full_static(const MaterialSetup& m, double level) {
     const StaticResult s = solve_static(*m.problem.fem, f, o);
     r.ok = true;
     r.reached = 1;
-    r.strain = strain_stats(*m.problem.fem, s.u);
+    r.strain = strain_stats(dynamic_cast<const StvkFem<2>&>(*m.problem.fem), s.u);
   } catch (const Error& e) {
     const std::string w = e.what();
     const auto at = w.find("past ");

@@ -6,6 +6,8 @@ target_link_libraries(stvkc_tests PRIVATE stvkc_core nlohmann_json::nlohmann_jso
 target_compile_definitions(stvkc_tests PRIVATE
   STVKC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   STVKC_BINARY_DIR="${PROJECT_BINARY_DIR}")
+# The 3D refinement series is shared with bench/convergence_table_3d (bench/cantilever_3d_series.hpp).
+target_include_directories(stvkc_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 gtest_discover_tests(stvkc_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 
 # No generator file includes a later stage (the order is generator/CMakeLists.txt's).

@@ -326,7 +326,7 @@ TEST(FullSim, LoadsSumToTheirTotals) {
   EXPECT_EQ(p.loads[2].force.segment<2>(2 * 17), point.value);
 
   double volume = 0.0;
-  for (const auto& g : p.fem->geometry()) volume += g.volume;
+  for (const auto& g : dynamic_cast<const StvkFem<2>&>(*p.fem).geometry()) volume += g.volume;
   EXPECT_NEAR(volume, kLength * kHeight * kThickness, 1e-17);
   const Eigen::Vector2d t3 = total(p.loads[3].force);
   EXPECT_NEAR(t3.x(), 0.0, 1e-15);

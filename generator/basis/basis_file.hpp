@@ -1,5 +1,5 @@
 #pragma once
-// A user-supplied basis: plain text, one row per DOF (vertex-major: u0x, u0y, u1x, ...), one
+// A user-supplied basis: plain text, one row per DOF (vertex-major: u0x, u0y[, u0z], u1x, ...), one
 // column per basis vector, numbers separated by spaces, tabs or commas; '#' starts a comment.
 // Rows are either over all DOFs (constrained rows must then be zero) or over the free DOFs only.
 #include <Eigen/Core>

@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "common/error.hpp"
+#include "mesh/mesh_bou.hpp"
 #include "mesh/mesh_check.hpp"
 
 namespace stvkc {
@@ -98,6 +100,16 @@ std::vector<int> select_group(const Mesh& mesh, const std::string& group,
   return selected;
 }
 
+// A Vega .bou list; the scene's constraint holds the path resolved against its folder.
+std::vector<int> select_file(const Mesh& mesh, const std::filesystem::path& file,
+                             const std::string& context) {
+  std::vector<int> selected = read_bou(file, file.filename().string(), mesh.num_vertices());
+  if (selected.empty())
+    fail("{}.file: {} lists no vertex; a constraint must fix at least one", context,
+         file.filename().string());
+  return selected;
+}
+
 }  // namespace
 
 double selection_tolerance(const Mesh& mesh) {
@@ -115,6 +127,8 @@ std::vector<int> select_vertices(const Mesh& mesh, const VertexSelector& sel,
       return select_list(mesh, sel.vertices, context);
     case VertexSelector::Kind::Group:
       return select_group(mesh, sel.group, context);
+    case VertexSelector::Kind::File:
+      return select_file(mesh, sel.file, context);
   }
   fail("{}: unknown selector kind", context);
 }

@@ -15,8 +15,8 @@ namespace stvkc {
 double selection_tolerance(const Mesh& mesh);
 
 // The vertices `sel` selects, sorted and unique. `context` prefixes messages, e.g.
-// "scene.toml:14: constraints[0]"; an index out of range, an unknown group, a z bound on a 2D mesh
-// or an empty selection throws Error.
+// "scene.toml:14: constraints[0]"; an index out of range, an unknown group, an unreadable .bou
+// file, a z bound on a 2D mesh or an empty selection throws Error.
 std::vector<int> select_vertices(const Mesh& mesh, const VertexSelector& sel,
                                  const std::string& context);
 
