@@ -29,12 +29,18 @@ target_compile_definitions(fuzz_scene PRIVATE TOML_HEADER_ONLY=1)
 # file read, the work limits, the warnings.
 target_link_libraries(fuzz_scene PRIVATE stvkc_common Eigen3::Eigen fmt::fmt)
 
-foreach(_target IN ITEMS gmsh triangle basis model model_header)
+foreach(_target IN ITEMS basis model model_header)
   stvkc_fuzz_target(fuzz_${_target} fuzz_${_target}.cpp)
   target_link_libraries(fuzz_${_target} PRIVATE stvkc_core)
+endforeach()
+# The mesh readers need only the mesh stage (and common below it): a fuzz build of them alone does
+# not compile the whole precompiler.
+foreach(_target IN ITEMS gmsh triangle tetgen veg bou)
+  stvkc_fuzz_target(fuzz_${_target} fuzz_${_target}.cpp)
+  target_link_libraries(fuzz_${_target} PRIVATE stvkc_mesh)
 endforeach()
 # Both model targets edit the header as JSON.
 target_link_libraries(fuzz_model PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(fuzz_model_header PRIVATE nlohmann_json::nlohmann_json)
-add_custom_target(stvkc_fuzz DEPENDS fuzz_scene fuzz_gmsh fuzz_triangle fuzz_basis fuzz_model
-                                     fuzz_model_header)
+add_custom_target(stvkc_fuzz DEPENDS fuzz_scene fuzz_gmsh fuzz_triangle fuzz_tetgen fuzz_veg
+                                     fuzz_bou fuzz_basis fuzz_model fuzz_model_header)

@@ -1,5 +1,5 @@
-// libFuzzer target: the gmsh reader (.msh text -> Mesh), then check_mesh and the derived
-// quantities the FEM uses, as make_problem runs them. stvkc::Error is the expected outcome.
+// libFuzzer target: the gmsh reader (.msh text -> Mesh, 2D or 3D), then check_mesh and the
+// derived quantities the FEM uses, as make_problem runs them. stvkc::Error is the expected outcome.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -14,8 +14,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         stvkc::parse_gmsh(std::string(reinterpret_cast<const char*>(data), size), "fuzz.msh");
     stvkc::check_mesh(mesh);
     stvkc::mesh_size(mesh);
-    stvkc::boundary_edges(mesh);
     stvkc::unused_vertices(mesh);
+    if (mesh.dim == 2) stvkc::boundary_edges(mesh);
   } catch (const stvkc::Error&) {
   }
   return 0;

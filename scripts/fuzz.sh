@@ -4,13 +4,14 @@
 # fuzz/corpus/<target>/. New inputs go to
 # build-fuzz/corpus/<target>/ (the committed seeds stay as they are), a crash, leak, timeout or
 # sanitizer report to build-fuzz/artifacts/. Exits non-zero if any target found something.
-#   scripts/fuzz.sh [SECONDS] [TARGET...]      TARGET: scene gmsh triangle basis model model_header
+#   scripts/fuzz.sh [SECONDS] [TARGET...]      TARGET: scene gmsh triangle tetgen veg bou basis model
+#                                              model_header
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-30}"
 shift || true
 targets=("$@")
-if [ ${#targets[@]} -eq 0 ]; then targets=(scene gmsh triangle basis model model_header); fi
+if [ ${#targets[@]} -eq 0 ]; then targets=(scene gmsh triangle tetgen veg bou basis model model_header); fi
 . scripts/lib/jinja_python.sh fuzz
 # The fuzz preset names clang++-14; CXX_FUZZ picks another clang.
 compiler=()
