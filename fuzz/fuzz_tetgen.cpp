@@ -4,7 +4,6 @@
 // folder on every run. stvkc::Error is the expected outcome.
 #include <cstddef>
 #include <cstdint>
-#include <string_view>
 
 #include "common/error.hpp"
 #include "fuzz_util.hpp"
@@ -12,13 +11,9 @@
 #include "mesh/mesh_io.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const auto [node, ele] =
-      stvkc::fuzz::split_at_nul(std::string_view(reinterpret_cast<const char*>(data), size));
-  const auto& scratch = stvkc::fuzz::scratch();
-  scratch.write("fuzz.node", node);
-  scratch.write("fuzz.ele", ele);
+  const auto ele = stvkc::fuzz::write_node_ele(data, size);
   try {
-    stvkc::Mesh mesh = stvkc::read_mesh(scratch.dir() / "fuzz.ele", "fuzz.ele");
+    stvkc::Mesh mesh = stvkc::read_mesh(ele, "fuzz.ele");
     stvkc::check_mesh(mesh);
     stvkc::mesh_size(mesh);
     stvkc::unused_vertices(mesh);

@@ -3,7 +3,6 @@
 // on every run. stvkc::Error is the expected outcome.
 #include <cstddef>
 #include <cstdint>
-#include <string_view>
 
 #include "common/error.hpp"
 #include "fuzz_util.hpp"
@@ -11,13 +10,9 @@
 #include "mesh/mesh_triangle.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const auto [node, ele] =
-      stvkc::fuzz::split_at_nul(std::string_view(reinterpret_cast<const char*>(data), size));
-  const auto& scratch = stvkc::fuzz::scratch();
-  scratch.write("fuzz.node", node);
-  scratch.write("fuzz.ele", ele);
+  const auto ele = stvkc::fuzz::write_node_ele(data, size);
   try {
-    stvkc::Mesh mesh = stvkc::read_triangle(scratch.dir() / "fuzz.ele", "fuzz.ele");
+    stvkc::Mesh mesh = stvkc::read_triangle(ele, "fuzz.ele");
     stvkc::check_mesh(mesh);
     stvkc::boundary_edges(mesh);
   } catch (const stvkc::Error&) {

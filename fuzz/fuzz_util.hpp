@@ -2,6 +2,7 @@
 // Shared by the libFuzzer targets: a scratch folder for the readers that take paths.
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -50,6 +51,15 @@ inline std::pair<std::string_view, std::string_view> split_at_nul(std::string_vi
   const size_t nul = input.find('\0');
   if (nul == std::string_view::npos) return {input, {}};
   return {input.substr(0, nul), input.substr(nul + 1)};
+}
+
+// A .node + .ele input (the .node text, a NUL, the .ele text) written as fuzz.node and fuzz.ele
+// in the scratch folder; returns the .ele's path.
+inline std::filesystem::path write_node_ele(const uint8_t* data, size_t size) {
+  const auto [node, ele] =
+      split_at_nul(std::string_view(reinterpret_cast<const char*>(data), size));
+  scratch().write("fuzz.node", node);
+  return scratch().write("fuzz.ele", ele);
 }
 
 }  // namespace stvkc::fuzz

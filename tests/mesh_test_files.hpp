@@ -38,6 +38,12 @@ class MeshFiles : public ::testing::Test {
     return {};
   }
 
+  // Reading `name` fails, and the message contains `needle`.
+  void expect_error(const std::string& name, const std::string& needle) const {
+    const std::string message = error_of(name);
+    EXPECT_NE(message.find(needle), std::string::npos) << message;
+  }
+
   std::filesystem::path dir_;
 };
 

@@ -17,22 +17,28 @@
 namespace stvkc {
 namespace {
 
-// A 2D mesh from coordinate pairs and vertex triples, as if read from t.msh with triangle e on
-// line 10 + e.
-Mesh make_mesh(const std::vector<std::array<double, 2>>& vertices,
-               const std::vector<std::array<int, 3>>& triangles) {
+// A mesh of simplices in D dimensions, as if read from `source` with element e on line 10 + e.
+template <size_t D>
+Mesh simplex_mesh(const char* source, const std::vector<std::array<double, D>>& vertices,
+                  const std::vector<std::array<int, D + 1>>& elements) {
   Mesh mesh;
-  mesh.dim = 2;
-  mesh.source = "t.msh";
-  mesh.vertices.resize(2, static_cast<int>(vertices.size()));
+  mesh.dim = static_cast<int>(D);
+  mesh.source = source;
+  mesh.vertices.resize(D, static_cast<int>(vertices.size()));
   for (size_t v = 0; v < vertices.size(); ++v)
-    mesh.vertices.col(static_cast<int>(v)) << vertices[v][0], vertices[v][1];
-  mesh.elements.resize(3, static_cast<int>(triangles.size()));
-  for (size_t e = 0; e < triangles.size(); ++e) {
-    for (int a = 0; a < 3; ++a) mesh.elements(a, static_cast<int>(e)) = triangles[e][a];
+    for (size_t k = 0; k < D; ++k) mesh.vertices(k, v) = vertices[v][k];
+  mesh.elements.resize(D + 1, static_cast<int>(elements.size()));
+  for (size_t e = 0; e < elements.size(); ++e) {
+    for (size_t a = 0; a <= D; ++a) mesh.elements(a, e) = elements[e][a];
     mesh.element_lines.push_back(10 + static_cast<int>(e));
   }
   return mesh;
+}
+
+// A 2D mesh from coordinate pairs and vertex triples, from t.msh.
+Mesh make_mesh(const std::vector<std::array<double, 2>>& vertices,
+               const std::vector<std::array<int, 3>>& triangles) {
+  return simplex_mesh<2>("t.msh", vertices, triangles);
 }
 
 // The unit square split along its diagonal 0-2, counter-clockwise.
@@ -233,21 +239,10 @@ TEST(MeshCheck, Tetrahedra) {
 
 // ---- 3D: the same checks on tetrahedra ---------------------------------------------------------
 
-// A 3D mesh as if read from t.veg with tetrahedron e on line 10 + e.
+// A 3D mesh from coordinate triples and vertex quadruples, from t.veg.
 Mesh make_mesh3d(const std::vector<std::array<double, 3>>& vertices,
                  const std::vector<std::array<int, 4>>& tets) {
-  Mesh mesh;
-  mesh.dim = 3;
-  mesh.source = "t.veg";
-  mesh.vertices.resize(3, static_cast<int>(vertices.size()));
-  for (size_t v = 0; v < vertices.size(); ++v)
-    mesh.vertices.col(static_cast<int>(v)) << vertices[v][0], vertices[v][1], vertices[v][2];
-  mesh.elements.resize(4, static_cast<int>(tets.size()));
-  for (size_t e = 0; e < tets.size(); ++e) {
-    for (int a = 0; a < 4; ++a) mesh.elements(a, static_cast<int>(e)) = tets[e][a];
-    mesh.element_lines.push_back(10 + static_cast<int>(e));
-  }
-  return mesh;
+  return simplex_mesh<3>("t.veg", vertices, tets);
 }
 
 // The unit corner and a fifth vertex beyond its slanted face (1, 2, 3): two positive tetrahedra.

@@ -136,19 +136,14 @@ TEST(MeshExamples, AllPassCheckUnchanged) {
 
 TEST_F(MeshFiles, UnknownExtension) {
   write("beam.obj", "v 0 0 0\n");
-  const std::string message = error_of("beam.obj");
-  EXPECT_NE(message.find("beam.obj: unknown mesh format '.obj'"), std::string::npos) << message;
+  expect_error("beam.obj", "beam.obj: unknown mesh format '.obj'");
 }
 
-TEST_F(MeshFiles, MissingFile) {
-  const std::string message = error_of("nothere.msh");
-  EXPECT_NE(message.find("nothere.msh: mesh file not found"), std::string::npos) << message;
-}
+TEST_F(MeshFiles, MissingFile) { expect_error("nothere.msh", "nothere.msh: mesh file not found"); }
 
 TEST_F(MeshFiles, MissingPartnerFile) {
   write("lonely.node", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n");
-  const std::string message = error_of("lonely.node");
-  EXPECT_NE(message.find("lonely.ele: mesh file not found"), std::string::npos) << message;
+  expect_error("lonely.node", "lonely.ele: mesh file not found");
 }
 
 // ---- gmsh -----------------------------------------------------------------------------------
@@ -262,121 +257,86 @@ TEST_F(MeshFiles, GmshUnnamedTagInTwoDimensions) {
 TEST_F(MeshFiles, GmshTruncated) {
   std::string text = kSquare41;
   write("cut.msh", text.substr(0, text.find("1 1 0 0.5 0.5")));
-  const std::string message = error_of("cut.msh");
-  EXPECT_NE(message.find("cut.msh:27: the file ends inside $Nodes"), std::string::npos) << message;
-  EXPECT_NE(message.find("truncated"), std::string::npos) << message;
+  expect_error("cut.msh", "cut.msh:27: the file ends inside $Nodes");
+  expect_error("cut.msh", "truncated");
 }
 
 TEST_F(MeshFiles, GmshNoEndMarker) {
   std::string text = kSquare22;
   write("cut.msh", text.substr(0, text.find("$EndElements")));
-  const std::string message = error_of("cut.msh");
-  EXPECT_NE(message.find("cut.msh:"), std::string::npos) << message;
-  EXPECT_NE(message.find("$EndElements"), std::string::npos) << message;
+  expect_error("cut.msh", "cut.msh:");
+  expect_error("cut.msh", "$EndElements");
 }
 
 TEST_F(MeshFiles, GmshBadCounts) {
   write("more.msh", replaced(kSquare22, "$Nodes\n4", "$Nodes\n5"));
-  std::string message = error_of("more.msh");
-  EXPECT_NE(message.find("more.msh:10: $Nodes ends at '$EndNodes'"), std::string::npos) << message;
-  EXPECT_NE(message.find("header (line 5)"), std::string::npos) << message;
+  expect_error("more.msh", "more.msh:10: $Nodes ends at '$EndNodes'");
+  expect_error("more.msh", "header (line 5)");
 
   write("fewer.msh", replaced(kSquare22, "$Nodes\n4", "$Nodes\n3"));
-  message = error_of("fewer.msh");
-  EXPECT_NE(message.find("fewer.msh:9: expected $EndNodes, found '5'"), std::string::npos)
-      << message;
+  expect_error("fewer.msh", "fewer.msh:9: expected $EndNodes, found '5'");
 
   write("blocks.msh", replaced(kSquare41, "2 4 5 40", "2 5 5 40"));
-  message = error_of("blocks.msh");
-  EXPECT_NE(message.find("blocks.msh:19: the $Nodes header announces 5 nodes but its blocks hold "
-                         "4"),
-            std::string::npos)
-      << message;
+  expect_error("blocks.msh",
+               "blocks.msh:19: the $Nodes header announces 5 nodes but its blocks hold "
+               "4");
 
   write("elements.msh", replaced(kSquare41, "3 4 1 4", "3 3 1 4"));
-  message = error_of("elements.msh");
-  EXPECT_NE(message.find("elements.msh:37: the element blocks hold more elements than the 3"),
-            std::string::npos)
-      << message;
+  expect_error("elements.msh", "elements.msh:37: the element blocks hold more elements than the 3");
 }
 
 TEST_F(MeshFiles, GmshElementWithTooFewOrManyNodes) {
   write("few.msh", replaced(kSquare22, "3 2 2 2 1 10 40 20", "3 2 2 2 1 10 40"));
-  std::string message = error_of("few.msh");
-  EXPECT_NE(message.find("few.msh:15: element 3 has fewer than the 3 node tags"), std::string::npos)
-      << message;
+  expect_error("few.msh", "few.msh:15: element 3 has fewer than the 3 node tags");
   write("many.msh", replaced(kSquare22, "3 2 2 2 1 10 40 20", "3 2 2 2 1 10 40 20 5"));
-  message = error_of("many.msh");
-  EXPECT_NE(message.find("many.msh:15: an element has more node tags"), std::string::npos)
-      << message;
+  expect_error("many.msh", "many.msh:15: an element has more node tags");
 }
 
 TEST_F(MeshFiles, GmshNanCoordinate) {
   write("nan.msh", replaced(kSquare22, "20 1 1 2", "20 nan 1 2"));
-  const std::string message = error_of("nan.msh");
-  EXPECT_NE(message.find("nan.msh:8: node 20 has a non-finite coordinate (nan)"), std::string::npos)
-      << message;
+  expect_error("nan.msh", "nan.msh:8: node 20 has a non-finite coordinate (nan)");
 }
 
 TEST_F(MeshFiles, GmshUnknownNode) {
   write("ref.msh", replaced(kSquare41, "4 10 20 5", "4 10 20 6"));
-  const std::string message = error_of("ref.msh");
-  EXPECT_NE(message.find("ref.msh:39: element 4 refers to node 6, which is not in $Nodes"),
-            std::string::npos)
-      << message;
+  expect_error("ref.msh", "ref.msh:39: element 4 refers to node 6, which is not in $Nodes");
 }
 
 TEST_F(MeshFiles, GmshUnsupportedElementType) {
   write("quad.msh", replaced(kSquare41, "2 1 2 2\n3 10 40 20\n4 10 20 5", "2 1 3 1\n3 10 40 20 5"));
-  std::string message = error_of("quad.msh");
-  EXPECT_NE(message.find("quad.msh:37: the element block of entity 1 has gmsh type 3 (4-node "
-                         "quadrangle)"),
-            std::string::npos)
-      << message;
-  EXPECT_NE(message.find("Mesh.ElementOrder = 1"), std::string::npos) << message;
+  expect_error("quad.msh",
+               "quad.msh:37: the element block of entity 1 has gmsh type 3 (4-node "
+               "quadrangle)");
+  expect_error("quad.msh", "Mesh.ElementOrder = 1");
 
   write("p2.msh", replaced(kSquare22, "3 2 2 2 1 10 40 20", "3 9 2 2 1 10 40 20 5 5 5"));
-  message = error_of("p2.msh");
-  EXPECT_NE(message.find("p2.msh:15: element 3 has gmsh type 9 (6-node second-order triangle)"),
-            std::string::npos)
-      << message;
+  expect_error("p2.msh", "p2.msh:15: element 3 has gmsh type 9 (6-node second-order triangle)");
 }
 
 TEST_F(MeshFiles, GmshBinaryAndOtherVersions) {
   write("binary.msh", std::string("$MeshFormat\n4.1 1 8\n\x01\0\0\0\n$EndMeshFormat\n", 33));
-  std::string message = error_of("binary.msh");
-  EXPECT_NE(message.find("binary.msh:2: the file is a binary gmsh file"), std::string::npos)
-      << message;
-  EXPECT_NE(message.find("Mesh.Binary = 0"), std::string::npos) << message;
+  expect_error("binary.msh", "binary.msh:2: the file is a binary gmsh file");
+  expect_error("binary.msh", "Mesh.Binary = 0");
 
   write("v40.msh", replaced(kSquare41, "4.1 0 8", "4 0 8"));
-  message = error_of("v40.msh");
-  EXPECT_NE(message.find("v40.msh:2: gmsh format 4 is not supported"), std::string::npos)
-      << message;
+  expect_error("v40.msh", "v40.msh:2: gmsh format 4 is not supported");
 
   write("old.msh", "$NOD\n1\n1 0 0 0\n$ENDNOD\n");
-  message = error_of("old.msh");
-  EXPECT_NE(message.find("old.msh:1: the file starts with '$NOD'"), std::string::npos) << message;
+  expect_error("old.msh", "old.msh:1: the file starts with '$NOD'");
 
   write("empty.msh", "");
-  message = error_of("empty.msh");
-  EXPECT_NE(message.find("empty.msh: the file is empty"), std::string::npos) << message;
+  expect_error("empty.msh", "empty.msh: the file is empty");
 }
 
 TEST_F(MeshFiles, GmshNotPlanar) {
   write("bent.msh", replaced(kSquare22, "20 1 1 2", "20 1 1 2.5"));
-  const std::string message = error_of("bent.msh");
-  EXPECT_NE(message.find("bent.msh:8: node 20 has z = 2.5 but node 10 (line 6) has z = 2"),
-            std::string::npos)
-      << message;
+  expect_error("bent.msh", "bent.msh:8: node 20 has z = 2.5 but node 10 (line 6) has z = 2");
 }
 
 TEST_F(MeshFiles, GmshMissingSections) {
   std::string text = kSquare22;
   write("noelements.msh", text.substr(0, text.find("$Elements")));
-  const std::string message = error_of("noelements.msh");
-  EXPECT_NE(message.find("noelements.msh: the file has no $Elements section"), std::string::npos)
-      << message;
+  expect_error("noelements.msh", "noelements.msh: the file has no $Elements section");
 }
 
 // ---- Triangle -------------------------------------------------------------------------------
@@ -412,70 +372,50 @@ TEST_F(MeshFiles, TriangleOneAndZeroBased) {
 TEST_F(MeshFiles, TriangleSecondOrder) {
   write("p2.node", kNode1);
   write("p2.ele", "1 6 0\n1 1 2 3 1 2 3\n");
-  const std::string message = error_of("p2.node");
-  EXPECT_NE(message.find("p2.ele:1: the triangles have 6 nodes (second order)"), std::string::npos)
-      << message;
-  EXPECT_NE(message.find("without -o2"), std::string::npos) << message;
+  expect_error("p2.node", "p2.ele:1: the triangles have 6 nodes (second order)");
+  expect_error("p2.node", "without -o2");
 }
 
 TEST_F(MeshFiles, TriangleBadCounts) {
   write("short.node", "5 2 1 1\n1 0 0 7.5 1\n2 1 0 7.5 1\n3 1 1 7.5 1\n4 0 1 7.5 1\n");
   write("short.ele", kEle1);
-  std::string message = error_of("short.node");
-  EXPECT_NE(message.find("short.node:5: the file ends after 4 of the 5 vertices"),
-            std::string::npos)
-      << message;
+  expect_error("short.node", "short.node:5: the file ends after 4 of the 5 vertices");
 
   write("long.node", kNode1);
   write("long.ele", "1 3 1\n1 1 2 3 0.5\n2 1 3 4 0.5\n");
-  message = error_of("long.ele");
-  EXPECT_NE(message.find("long.ele:3: more triangles than the 1 the header (line 1) announces"),
-            std::string::npos)
-      << message;
+  expect_error("long.ele", "long.ele:3: more triangles than the 1 the header (line 1) announces");
 
   write("fields.node", kNode1);
   write("fields.ele", "2 3 1\n1 1 2 3 0.5\n2 1 3 4\n");
-  message = error_of("fields.ele");
-  EXPECT_NE(message.find("fields.ele:3: expected 5 fields"), std::string::npos) << message;
+  expect_error("fields.ele", "fields.ele:3: expected 5 fields");
 }
 
 TEST_F(MeshFiles, TriangleIndexOutOfRange) {
   write("range.node", kNode1);
   write("range.ele", "2 3 1\n1 1 2 3 0.5\n2 1 3 5 0.5\n");
-  const std::string message = error_of("range.node");
-  EXPECT_NE(message.find("range.ele:3: triangle 2 refers to vertex 5, but range.node numbers its "
-                         "vertices 1 to 4"),
-            std::string::npos)
-      << message;
+  expect_error("range.node",
+               "range.ele:3: triangle 2 refers to vertex 5, but range.node numbers its "
+               "vertices 1 to 4");
 }
 
 TEST_F(MeshFiles, TriangleNumberingAndCoordinates) {
   write("gap.node", replaced(kNode1, "3 1 1 7.5 1", "4 1 1 7.5 1"));
   write("gap.ele", kEle1);
-  std::string message = error_of("gap.node");
-  EXPECT_NE(message.find("gap.node:6: vertex number 4 where 3 was expected"), std::string::npos)
-      << message;
+  expect_error("gap.node", "gap.node:6: vertex number 4 where 3 was expected");
 
   write("two.node", "4 2 0 0\n2 0 0\n3 1 0\n4 1 1\n5 0 1\n");
   write("two.ele", kEle1);
-  message = error_of("two.node");
-  EXPECT_NE(message.find("two.node:2: the first vertex is numbered 2"), std::string::npos)
-      << message;
+  expect_error("two.node", "two.node:2: the first vertex is numbered 2");
 
   write("inf.node", replaced(kNode1, "2 1 0 7.5 1", "2 inf 0 7.5 1"));
   write("inf.ele", kEle1);
-  message = error_of("inf.node");
-  EXPECT_NE(message.find("inf.node:4: vertex 2 has a non-finite coordinate (inf)"),
-            std::string::npos)
-      << message;
+  expect_error("inf.node", "inf.node:4: vertex 2 has a non-finite coordinate (inf)");
 
   write("four.node", "4 4 0 0\n1 0 0 0 0\n2 1 0 0 0\n3 1 1 0 0\n4 0 1 0 0\n");
   write("four.ele", kEle1);
-  message = error_of("four.node");
-  EXPECT_NE(message.find("four.node:1: the dimension is 4; a .node file is 2D (Triangle) or 3D "
-                         "(TetGen)"),
-            std::string::npos)
-      << message;
+  expect_error("four.node",
+               "four.node:1: the dimension is 4; a .node file is 2D (Triangle) or 3D "
+               "(TetGen)");
   // read_triangle itself still refuses a 3D .node file.
   write("three.node", "4 3 0 0\n1 0 0 0\n2 1 0 0\n3 1 1 0\n4 0 1 0\n");
   write("three.ele", kEle1);
@@ -491,10 +431,7 @@ TEST_F(MeshFiles, TriangleNumberingAndCoordinates) {
 
   write("word.node", replaced(kNode1, "3 1 1 7.5 1", "3 1 one 7.5 1"));
   write("word.ele", kEle1);
-  message = error_of("word.node");
-  EXPECT_NE(message.find("word.node:6: expected the y coordinate (a number), found 'one'"),
-            std::string::npos)
-      << message;
+  expect_error("word.node", "word.node:6: expected the y coordinate (a number), found 'one'");
 }
 
 }  // namespace

@@ -147,44 +147,31 @@ TEST_F(MeshFiles, Gmsh3dTrianglesLinesPointsOnlyGroups) {
 TEST_F(MeshFiles, Gmsh3dOtherVolumeTypes) {
   write("hex.msh", replaced(kTets41, "3 1 4 2\n3 1 2 3 4\n4 2 3 4 5",
                             "3 1 5 2\n3 1 2 3 4 5 5 5 5\n4 2 3 4 5 1 1 1 1"));
-  std::string message = error_of("hex.msh");
-  EXPECT_NE(message.find("hex.msh:36: the element block of entity 1 has gmsh type 5 (8-node "
-                         "hexahedron); in 3D stvkc reads 4-node tetrahedra"),
-            std::string::npos)
-      << message;
-  EXPECT_NE(message.find("first-order tetrahedra only"), std::string::npos) << message;
+  expect_error("hex.msh",
+               "hex.msh:36: the element block of entity 1 has gmsh type 5 (8-node "
+               "hexahedron); in 3D stvkc reads 4-node tetrahedra");
+  expect_error("hex.msh", "first-order tetrahedra only");
   // Mixed in after the tetrahedra: a prism and a second-order tetrahedron.
   const std::string more = replaced(kTets22, "$Elements\n5", "$Elements\n6");
   write("prism.msh", replaced(more, "$EndElements", "6 6 2 1 1 1 2 3 4 5 1\n$EndElements"));
-  message = error_of("prism.msh");
-  EXPECT_NE(message.find("prism.msh:19: element 6 has gmsh type 6 (6-node prism)"),
-            std::string::npos)
-      << message;
+  expect_error("prism.msh", "prism.msh:19: element 6 has gmsh type 6 (6-node prism)");
   write("p2.msh", replaced(more, "$EndElements", "6 11 2 1 1 1 2 3 4 5 1 2 3 4 5\n$EndElements"));
-  message = error_of("p2.msh");
-  EXPECT_NE(message.find("p2.msh:19: element 6 has gmsh type 11 (10-node second-order "
-                         "tetrahedron)"),
-            std::string::npos)
-      << message;
+  expect_error("p2.msh",
+               "p2.msh:19: element 6 has gmsh type 11 (10-node second-order "
+               "tetrahedron)");
 }
 
 TEST_F(MeshFiles, Gmsh3dTruncatedOrShortElement) {
   write("few.msh", replaced(kTets22, "3 4 2 1 1 1 2 3 4", "3 4 2 1 1 1 2 3"));
-  std::string message = error_of("few.msh");
-  EXPECT_NE(message.find("few.msh:16: element 3 has fewer than the 4 node tags"), std::string::npos)
-      << message;
+  expect_error("few.msh", "few.msh:16: element 3 has fewer than the 4 node tags");
   const std::string text = kTets41;
   write("cut.msh", text.substr(0, text.find("4 2 3 4 5")));
-  message = error_of("cut.msh");
-  EXPECT_NE(message.find("cut.msh:37: the file ends inside $Elements"), std::string::npos)
-      << message;
+  expect_error("cut.msh", "cut.msh:37: the file ends inside $Elements");
 }
 
 TEST_F(MeshFiles, Gmsh3dNonFiniteCoordinate) {
   write("nan.msh", replaced(kTets22, "5 1 1 1", "5 1 1 nan"));
-  const std::string message = error_of("nan.msh");
-  EXPECT_NE(message.find("nan.msh:10: node 5 has a non-finite coordinate (nan)"), std::string::npos)
-      << message;
+  expect_error("nan.msh", "nan.msh:10: node 5 has a non-finite coordinate (nan)");
 }
 
 TEST_F(MeshFiles, GmshTrianglesOutOfPlaneSuggestTetrahedra) {
@@ -192,11 +179,8 @@ TEST_F(MeshFiles, GmshTrianglesOutOfPlaneSuggestTetrahedra) {
   write("bent.msh",
         "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0 0\n2 1 0 0\n"
         "3 0 1 1\n$EndNodes\n$Elements\n1\n1 2 2 1 1 1 2 3\n$EndElements\n");
-  const std::string message = error_of("bent.msh");
-  EXPECT_NE(message.find("bent.msh:8: node 3 has z = 1 but node 1 (line 6) has z = 0"),
-            std::string::npos)
-      << message;
-  EXPECT_NE(message.find("its volume with tetrahedra"), std::string::npos) << message;
+  expect_error("bent.msh", "bent.msh:8: node 3 has z = 1 but node 1 (line 6) has z = 0");
+  expect_error("bent.msh", "its volume with tetrahedra");
 }
 
 // ---- TetGen ---------------------------------------------------------------------------------
@@ -236,102 +220,74 @@ TEST_F(MeshFiles, TetgenOneAndZeroBased) {
 TEST_F(MeshFiles, TetgenDimensionNot2Or3) {
   write("d4.node", "1 4 0 0\n1 0 0 0 0\n");
   write("d4.ele", kEle);
-  const std::string message = error_of("d4.ele");
-  EXPECT_NE(message.find("d4.node:1: the dimension is 4; a .node file is 2D (Triangle) or 3D"),
-            std::string::npos)
-      << message;
+  expect_error("d4.ele", "d4.node:1: the dimension is 4; a .node file is 2D (Triangle) or 3D");
 }
 
 TEST_F(MeshFiles, TetgenSecondOrder) {
   write("p2.node", kNode);
   write("p2.ele", "1 10 0\n1 1 2 3 4 5 5 5 5 5 5\n");
-  const std::string message = error_of("p2.node");
-  EXPECT_NE(message.find("p2.ele:1: the tetrahedra have 10 nodes (second order); stvkc reads "
-                         "4-node tetrahedra: re-run tetgen without -o2"),
-            std::string::npos)
-      << message;
+  expect_error("p2.node",
+               "p2.ele:1: the tetrahedra have 10 nodes (second order); stvkc reads "
+               "4-node tetrahedra: re-run tetgen without -o2");
 }
 
 TEST_F(MeshFiles, TetgenOtherNodeCount) {
   write("tri.node", kNode);
   write("tri.ele", "1 3 0\n1 1 2 3\n");
-  const std::string message = error_of("tri.node");
-  EXPECT_NE(message.find("tri.ele:1: the tetrahedra have 3 nodes; stvkc reads 4-node tetrahedra"),
-            std::string::npos)
-      << message;
+  expect_error("tri.node", "tri.ele:1: the tetrahedra have 3 nodes; stvkc reads 4-node tetrahedra");
 }
 
 TEST_F(MeshFiles, TetgenTruncatedOrHugeCount) {
   write("cut.node", kNode);
   write("cut.ele", "3 4 1\n1 1 2 3 4 7\n2 2 3 4 5 7\n");
-  std::string message = error_of("cut.ele");
-  EXPECT_NE(message.find("cut.ele:3: the file ends after 2 of the 3 tetrahedra its header (line "
-                         "1) announces"),
-            std::string::npos)
-      << message;
+  expect_error("cut.ele",
+               "cut.ele:3: the file ends after 2 of the 3 tetrahedra its header (line "
+               "1) announces");
   // Two billion vertices in a six-line file: refused from the lines, before allocating.
   write("huge.node", replaced(kNode, "5 3 1 1", "2000000000 3 1 1"));
   write("huge.ele", kEle);
-  message = error_of("huge.ele");
-  EXPECT_NE(message.find("huge.node:7: the file ends after 5 of the 2000000000 vertices"),
-            std::string::npos)
-      << message;
+  expect_error("huge.ele", "huge.node:7: the file ends after 5 of the 2000000000 vertices");
   write("long.node", kNode);
   write("long.ele", replaced(kEle, "2 4 1", "1 4 1"));
-  message = error_of("long.ele");
-  EXPECT_NE(message.find("long.ele:3: more tetrahedra than the 1 the header (line 1) announces"),
-            std::string::npos)
-      << message;
+  expect_error("long.ele", "long.ele:3: more tetrahedra than the 1 the header (line 1) announces");
 }
 
 TEST_F(MeshFiles, TetgenNumbering) {
   write("two.node", "5 3 0 0\n2 0 0 0\n3 1 0 0\n4 0 1 0\n5 0 0 1\n6 1 1 1\n");
   write("two.ele", kEle);
-  std::string message = error_of("two.node");
-  EXPECT_NE(message.find("two.node:2: the first vertex is numbered 2; TetGen numbers vertices "
-                         "from 0 or 1"),
-            std::string::npos)
-      << message;
+  expect_error("two.node",
+               "two.node:2: the first vertex is numbered 2; TetGen numbers vertices "
+               "from 0 or 1");
   write("gap.node", replaced(kNode, "3 0 1 0", "4 0 1 0"));
   write("gap.ele", kEle);
-  message = error_of("gap.node");
-  EXPECT_NE(message.find("gap.node:5: vertex number 4 where 3 was expected"), std::string::npos)
-      << message;
+  expect_error("gap.node", "gap.node:5: vertex number 4 where 3 was expected");
 }
 
 TEST_F(MeshFiles, TetgenVertexOutOfRange) {
   write("range.node", kNode);
   write("range.ele", replaced(kEle, "2 2 3 4 5 7", "2 2 3 4 6 7"));
-  const std::string message = error_of("range.node");
-  EXPECT_NE(message.find("range.ele:3: tetrahedron 2 refers to vertex 6, but range.node numbers "
-                         "its vertices 1 to 5"),
-            std::string::npos)
-      << message;
+  expect_error("range.node",
+               "range.ele:3: tetrahedron 2 refers to vertex 6, but range.node numbers "
+               "its vertices 1 to 5");
 }
 
 TEST_F(MeshFiles, TetgenNonFiniteCoordinate) {
   write("inf.node", replaced(kNode, "4 0 0 1", "4 0 0 -inf"));
   write("inf.ele", kEle);
-  const std::string message = error_of("inf.node");
-  EXPECT_NE(message.find("inf.node:6: vertex 4 has a non-finite coordinate (-inf)"),
-            std::string::npos)
-      << message;
+  expect_error("inf.node", "inf.node:6: vertex 4 has a non-finite coordinate (-inf)");
 }
 
 TEST_F(MeshFiles, TetgenWrongFieldCount) {
   write("fields.node", replaced(kNode, "2 1 0 0 0.5 1", "2 1 0 0.5 1"));
   write("fields.ele", kEle);
-  const std::string message = error_of("fields.node");
-  EXPECT_NE(message.find("fields.node:4: expected 6 fields (index, x, y, z, 1 attributes, 1 "
-                         "boundary markers)"),
-            std::string::npos)
-      << message;
+  expect_error("fields.node",
+               "fields.node:4: expected 6 fields (index, x, y, z, 1 attributes, 1 "
+               "boundary markers)");
 }
 
 TEST_F(MeshFiles, TetgenMissingEle) {
   write("lonely.node", kNode);
-  const std::string message = error_of("lonely.node");
-  EXPECT_NE(message.find("lonely.ele: mesh file not found"), std::string::npos) << message;
+  expect_error("lonely.node", "lonely.ele: mesh file not found");
 }
 
 // ---- Vega .veg ------------------------------------------------------------------------------
@@ -430,19 +386,14 @@ TEST_F(MeshFiles, VegInclude) {
 
 TEST_F(MeshFiles, VegCubicElements) {
   write("hex.veg", replaced(kVeg, "TET\n2 4 0", "CUBIC\n2 8 0"));
-  const std::string message = error_of("hex.veg");
-  EXPECT_NE(message.find("hex.veg:11: the elements are CUBIC (8-vertex hexahedra); stvkc reads "
-                         "tetrahedra (TET): tetrahedralize the mesh"),
-            std::string::npos)
-      << message;
+  expect_error("hex.veg",
+               "hex.veg:11: the elements are CUBIC (8-vertex hexahedra); stvkc reads "
+               "tetrahedra (TET): tetrahedralize the mesh");
 }
 
 TEST_F(MeshFiles, VegOtherVerticesPerElement) {
   write("five.veg", replaced(kVeg, "2 4 0", "2 5 0"));
-  const std::string message = error_of("five.veg");
-  EXPECT_NE(message.find("five.veg:12: the elements have 5 vertices; a TET element has 4"),
-            std::string::npos)
-      << message;
+  expect_error("five.veg", "five.veg:12: the elements have 5 vertices; a TET element has 4");
 }
 
 TEST_F(MeshFiles, VegOtherMaterialKinds) {
@@ -459,199 +410,132 @@ TEST_F(MeshFiles, VegOtherMaterialKinds) {
 
 TEST_F(MeshFiles, VegBadMaterialValues) {
   write("e.veg", replaced(kVeg, "ENU, 1000, 1e6, 0.45", "ENU, 1000, -1e6, 0.45"));
-  std::string message = error_of("e.veg");
-  EXPECT_NE(message.find("e.veg:17: material 'soft' has Young's modulus -1000000; it must be "
-                         "positive"),
-            std::string::npos)
-      << message;
+  expect_error("e.veg",
+               "e.veg:17: material 'soft' has Young's modulus -1000000; it must be "
+               "positive");
   write("nu.veg", replaced(kVeg, "ENU, 1000, 1e6, 0.45", "ENU, 1000, 1e6, 0.5"));
-  message = error_of("nu.veg");
-  EXPECT_NE(message.find("nu.veg:17: material 'soft' has Poisson's ratio 0.5; it must lie in "
-                         "(-1, 0.5)"),
-            std::string::npos)
-      << message;
+  expect_error("nu.veg",
+               "nu.veg:17: material 'soft' has Poisson's ratio 0.5; it must lie in "
+               "(-1, 0.5)");
   write("rho.veg", replaced(kVeg, "ENU, 1000, 1e6, 0.45", "ENU, nan, 1e6, 0.45"));
-  message = error_of("rho.veg");
-  EXPECT_NE(message.find("rho.veg:17: material 'soft' has density nan"), std::string::npos)
-      << message;
+  expect_error("rho.veg", "rho.veg:17: material 'soft' has density nan");
   write("short.veg", replaced(kVeg, "ENU, 1000, 1e6, 0.45", "ENU, 1000, 1e6"));
-  message = error_of("short.veg");
-  EXPECT_NE(message.find("short.veg:17: expected 'ENU, <density>, <E>, <nu>', found 3 fields"),
-            std::string::npos)
-      << message;
+  expect_error("short.veg", "short.veg:17: expected 'ENU, <density>, <E>, <nu>', found 3 fields");
 }
 
 TEST_F(MeshFiles, VegTruncated) {
   write("cut.veg", replaced(kVeg, "2 4 0\n1 1 2 3 4\n2 2 3 4 5\n", "2 4 0\n1 1 2 3 4\n"));
-  std::string message = error_of("cut.veg");
-  EXPECT_NE(message.find("cut.veg:15: *MATERIAL comes after 1 of the 2 elements the header "
-                         "(cut.veg:12) announces"),
-            std::string::npos)
-      << message;
+  expect_error("cut.veg",
+               "cut.veg:15: *MATERIAL comes after 1 of the 2 elements the header "
+               "(cut.veg:12) announces");
   const std::string text = kVeg;
   write("end.veg", text.substr(0, text.find("5 1 1 1")));
-  message = error_of("end.veg");
-  EXPECT_NE(message.find("end.veg:7: the file ends after 4 of the 5 vertices the header "
-                         "(end.veg:3) announces"),
-            std::string::npos)
-      << message;
+  expect_error("end.veg",
+               "end.veg:7: the file ends after 4 of the 5 vertices the header "
+               "(end.veg:3) announces");
   write("bare.veg", "*VERTICES\n");
-  message = error_of("bare.veg");
-  EXPECT_NE(message.find("bare.veg:1: *VERTICES must be followed by the header '<count> 3 0 0', "
-                         "found the end of the file"),
-            std::string::npos)
-      << message;
+  expect_error("bare.veg",
+               "bare.veg:1: *VERTICES must be followed by the header '<count> 3 0 0', "
+               "found the end of the file");
 }
 
 TEST_F(MeshFiles, VegHugeCount) {
   write("huge.veg", replaced(kVeg, "5 3 0 0", "2000000000 3 0 0"));
-  const std::string message = error_of("huge.veg");
-  EXPECT_NE(message.find("huge.veg:10: *ELEMENTS comes after 5 of the 2000000000 vertices"),
-            std::string::npos)
-      << message;
+  expect_error("huge.veg", "huge.veg:10: *ELEMENTS comes after 5 of the 2000000000 vertices");
 }
 
 TEST_F(MeshFiles, VegMoreRecordsThanCount) {
   write("more.veg", replaced(kVeg, "5 3 0 0", "4 3 0 0"));
-  const std::string message = error_of("more.veg");
-  EXPECT_NE(message.find("more.veg:8: more vertices than the 4 the header (more.veg:3) "
-                         "announces"),
-            std::string::npos)
-      << message;
+  expect_error("more.veg",
+               "more.veg:8: more vertices than the 4 the header (more.veg:3) "
+               "announces");
 }
 
 TEST_F(MeshFiles, VegNumbering) {
   write("zero.veg", replaced(kVeg, "1 0 0 0\n", "0 0 0 0\n"));
-  std::string message = error_of("zero.veg");
-  EXPECT_NE(message.find("zero.veg:4: vertex number 0 where 1 was expected; Vega numbers "
-                         "vertices consecutively from 1"),
-            std::string::npos)
-      << message;
+  expect_error("zero.veg",
+               "zero.veg:4: vertex number 0 where 1 was expected; Vega numbers "
+               "vertices consecutively from 1");
   write("gap.veg", replaced(kVeg, "2 2 3 4 5\n", "3 2 3 4 5\n"));
-  message = error_of("gap.veg");
-  EXPECT_NE(message.find("gap.veg:14: element number 3 where 2 was expected"), std::string::npos)
-      << message;
+  expect_error("gap.veg", "gap.veg:14: element number 3 where 2 was expected");
 }
 
 TEST_F(MeshFiles, VegVertexOutOfRange) {
   write("range.veg", replaced(kVeg, "2 2 3 4 5\n", "2 2 3 4 6\n"));
-  const std::string message = error_of("range.veg");
-  EXPECT_NE(message.find("range.veg:14: element 2 refers to vertex 6, but the vertices are "
-                         "numbered 1 to 5"),
-            std::string::npos)
-      << message;
+  expect_error("range.veg",
+               "range.veg:14: element 2 refers to vertex 6, but the vertices are "
+               "numbered 1 to 5");
 }
 
 TEST_F(MeshFiles, VegNonFiniteCoordinate) {
   write("nan.veg", replaced(kVeg, "4 0 0 1", "4 0 nan 1"));
-  const std::string message = error_of("nan.veg");
-  EXPECT_NE(message.find("nan.veg:7: vertex 4 has a non-finite coordinate (nan)"),
-            std::string::npos)
-      << message;
+  expect_error("nan.veg", "nan.veg:7: vertex 4 has a non-finite coordinate (nan)");
 }
 
 TEST_F(MeshFiles, VegSetElementOutOfRange) {
   write("set.veg", replaced(kVeg, "2,\n", "2, 3\n"));
-  const std::string message = error_of("set.veg");
-  EXPECT_NE(message.find("set.veg:22: set 'tip' lists element 3, but the elements are numbered 1 "
-                         "to 2"),
-            std::string::npos)
-      << message;
+  expect_error("set.veg",
+               "set.veg:22: set 'tip' lists element 3, but the elements are numbered 1 "
+               "to 2");
 }
 
 TEST_F(MeshFiles, VegRegionUnknownName) {
   write("set.veg", replaced(kVeg, "tip, hard", "top, hard"));
-  std::string message = error_of("set.veg");
-  EXPECT_NE(message.find("set.veg:26: *REGION names set 'top', which no *SET defines"),
-            std::string::npos)
-      << message;
+  expect_error("set.veg", "set.veg:26: *REGION names set 'top', which no *SET defines");
   write("material.veg", replaced(kVeg, "tip, hard", "tip, steel"));
-  message = error_of("material.veg");
-  EXPECT_NE(message.find("material.veg:26: *REGION names material 'steel', which no *MATERIAL "
-                         "defines"),
-            std::string::npos)
-      << message;
+  expect_error("material.veg",
+               "material.veg:26: *REGION names material 'steel', which no *MATERIAL "
+               "defines");
 }
 
 TEST_F(MeshFiles, VegElementInNoRegion) {
   write("gap.veg", replaced(kVeg, "allElements, soft\n", ""));
-  const std::string message = error_of("gap.veg");
-  EXPECT_NE(message.find("gap.veg:13: element 1 is in no *REGION's set, so it has no material"),
-            std::string::npos)
-      << message;
+  expect_error("gap.veg", "gap.veg:13: element 1 is in no *REGION's set, so it has no material");
 }
 
 TEST_F(MeshFiles, VegUnknownSection) {
   write("solver.veg", replaced(kVeg, "*REGION", "*SOLVER\nimplicit\n*REGION"));
-  const std::string message = error_of("solver.veg");
-  EXPECT_NE(message.find("solver.veg:24: section *SOLVER is not one stvkc reads"),
-            std::string::npos)
-      << message;
+  expect_error("solver.veg", "solver.veg:24: section *SOLVER is not one stvkc reads");
 }
 
 TEST_F(MeshFiles, VegIncludeCycleDepthMissing) {
   write("a.veg", "*INCLUDE b.veg\n");
   write("b.veg", "# b\n*INCLUDE a.veg\n");
-  std::string message = error_of("a.veg");
-  EXPECT_NE(message.find("b.veg:2: *INCLUDE a.veg includes a file that is already being read"),
-            std::string::npos)
-      << message;
+  expect_error("a.veg", "b.veg:2: *INCLUDE a.veg includes a file that is already being read");
   for (int d = 0; d <= 17; ++d)
     write(fmt::format("d{}.veg", d), fmt::format("*INCLUDE d{}.veg\n", d + 1));
-  message = error_of("d0.veg");
-  EXPECT_NE(message.find("d16.veg:1: *INCLUDE nests deeper than 16 files"), std::string::npos)
-      << message;
+  expect_error("d0.veg", "d16.veg:1: *INCLUDE nests deeper than 16 files");
   write("main.veg", "*INCLUDE gone.veg\n");
-  message = error_of("main.veg");
-  EXPECT_NE(message.find("gone.veg: mesh file not found"), std::string::npos) << message;
+  expect_error("main.veg", "gone.veg: mesh file not found");
 }
 
 TEST_F(MeshFiles, VegMissingSections) {
   write("none.veg", "# nothing\n*MATERIAL soft\nENU, 1000, 1e6, 0.45\n");
-  std::string message = error_of("none.veg");
-  EXPECT_NE(message.find("none.veg: the file has no *VERTICES section"), std::string::npos)
-      << message;
+  expect_error("none.veg", "none.veg: the file has no *VERTICES section");
   const std::string text = kVeg;
   write("noel.veg", text.substr(0, text.find("*ELEMENTS")));
-  message = error_of("noel.veg");
-  EXPECT_NE(message.find("noel.veg: the file has no *ELEMENTS section"), std::string::npos)
-      << message;
+  expect_error("noel.veg", "noel.veg: the file has no *ELEMENTS section");
   write("first.veg", "*ELEMENTS\nTET\n1 4 0\n1 1 2 3 4\n");
-  message = error_of("first.veg");
-  EXPECT_NE(message.find("first.veg:1: *ELEMENTS comes before *VERTICES"), std::string::npos)
-      << message;
+  expect_error("first.veg", "first.veg:1: *ELEMENTS comes before *VERTICES");
 }
 
 TEST_F(MeshFiles, VegDuplicateNames) {
   write("set.veg", replaced(kVeg, "*REGION", "*SET tip\n1\n*REGION"));
-  std::string message = error_of("set.veg");
-  EXPECT_NE(message.find("set.veg:24: set 'tip' is defined twice (first at set.veg:21)"),
-            std::string::npos)
-      << message;
+  expect_error("set.veg", "set.veg:24: set 'tip' is defined twice (first at set.veg:21)");
   write("mat.veg", replaced(kVeg, "*material hard", "*MATERIAL soft"));
-  message = error_of("mat.veg");
-  EXPECT_NE(message.find("mat.veg:18: material 'soft' is defined twice (first on line 17)"),
-            std::string::npos)
-      << message;
+  expect_error("mat.veg", "mat.veg:18: material 'soft' is defined twice (first on line 17)");
   write("all.veg", replaced(kVeg, "*SET tip", "*SET allElements"));
-  message = error_of("all.veg");
-  EXPECT_NE(message.find("all.veg:21: allElements is Vega's built-in set"), std::string::npos)
-      << message;
+  expect_error("all.veg", "all.veg:21: allElements is Vega's built-in set");
 }
 
 TEST_F(MeshFiles, VegDimensionNot3) {
   write("flat.veg", replaced(kVeg, "5 3 0 0", "5 2 0 0"));
-  const std::string message = error_of("flat.veg");
-  EXPECT_NE(message.find("flat.veg:3: the dimension is 2; a Vega mesh is 3D"), std::string::npos)
-      << message;
+  expect_error("flat.veg", "flat.veg:3: the dimension is 2; a Vega mesh is 3D");
 }
 
 TEST_F(MeshFiles, VegStrayData) {
   write("stray.veg", "1 2 3\n" + std::string(kVeg));
-  const std::string message = error_of("stray.veg");
-  EXPECT_NE(message.find("stray.veg:1: expected a section keyword such as *VERTICES, found '1'"),
-            std::string::npos)
-      << message;
+  expect_error("stray.veg", "stray.veg:1: expected a section keyword such as *VERTICES, found '1'");
 }
 
 // ---- Vega .bou ------------------------------------------------------------------------------

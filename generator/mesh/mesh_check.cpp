@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -261,19 +262,25 @@ void check_duplicate_vertices(const Mesh& mesh, const std::vector<std::array<int
   }
 }
 
+// Sorts and uniques `indices`; returns one outside [0, size), or nothing.
+std::optional<int> sort_unique_out_of_range(std::vector<int>& indices, int size) {
+  std::sort(indices.begin(), indices.end());
+  indices.erase(std::unique(indices.begin(), indices.end()), indices.end());
+  if (indices.empty()) return std::nullopt;
+  if (indices.front() < 0) return indices.front();
+  if (indices.back() >= size) return indices.back();
+  return std::nullopt;
+}
+
 // Element groups and the file's materials refer to elements by index, as groups to vertices.
 void check_element_groups(Mesh& mesh) {
-  for (auto& [name, elements] : mesh.element_groups) {
-    std::sort(elements.begin(), elements.end());
-    elements.erase(std::unique(elements.begin(), elements.end()), elements.end());
-    if (!elements.empty() && (elements.front() < 0 || elements.back() >= mesh.num_elements()))
+  for (auto& [name, elements] : mesh.element_groups)
+    if (const auto bad = sort_unique_out_of_range(elements, mesh.num_elements()))
       fail(
           "{}: element group '{}' refers to {} {}, but the mesh has {} (0 to {}); this is a bug "
           "in the mesh reader",
-          mesh.source, name, element_word(mesh.dim),
-          elements.front() < 0 ? elements.front() : elements.back(), mesh.num_elements(),
+          mesh.source, name, element_word(mesh.dim), *bad, mesh.num_elements(),
           mesh.num_elements() - 1);
-  }
   if (mesh.element_material.empty()) return;
   const int num_materials = static_cast<int>(mesh.materials.size());
   if (static_cast<int>(mesh.element_material.size()) != mesh.num_elements())
@@ -286,16 +293,12 @@ void check_element_groups(Mesh& mesh) {
 }
 
 void check_groups(Mesh& mesh) {
-  for (auto& [name, vertices] : mesh.groups) {
-    std::sort(vertices.begin(), vertices.end());
-    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
-    if (!vertices.empty() && (vertices.front() < 0 || vertices.back() >= mesh.num_vertices()))
+  for (auto& [name, vertices] : mesh.groups)
+    if (const auto bad = sort_unique_out_of_range(vertices, mesh.num_vertices()))
       fail(
           "{}: group '{}' refers to vertex {}, but the mesh has {} vertices (0 to {}); fix the "
           "mesh",
-          mesh.source, name, vertices.front() < 0 ? vertices.front() : vertices.back(),
-          mesh.num_vertices(), mesh.num_vertices() - 1);
-  }
+          mesh.source, name, *bad, mesh.num_vertices(), mesh.num_vertices() - 1);
 }
 
 }  // namespace

@@ -193,14 +193,22 @@ class VegReader {
     return first;
   }
 
-  void record_index(const VegLine& line, int expected, std::string_view what,
-                    std::string_view whats) const {
+  // Record i (0-based) of a section whose records start at `first`: `fields` tokens, numbered
+  // i + 1 in its first.
+  const VegLine& record(size_t first, int i, const VegLine& header, size_t fields,
+                        std::string_view layout, std::string_view what,
+                        std::string_view whats) const {
+    const VegLine& line = lines_[first + i];
+    if (line.size() != fields)
+      line.error(fmt::format("expected {} fields ({}), found {}; fix the line or the header ({})",
+                             fields, layout, line.size(), header.where()));
     const long long index = line.file->integer(*line.line, 0, fmt::format("the {} number", what));
-    if (index != expected)
+    if (index != i + 1)
       line.error(
           fmt::format("{} number {} where {} was expected; Vega numbers {} consecutively "
                       "from 1",
-                      what, index, expected, whats));
+                      what, index, i + 1, whats));
+    return line;
   }
 
   void read_vertices(const VegLine& keyword) {
@@ -215,13 +223,7 @@ class VegReader {
     vertices_.resize(3, count);
     static const char* const kAxes[] = {"x", "y", "z"};
     for (int v = 0; v < count; ++v) {
-      const VegLine& line = lines_[first + v];
-      if (line.size() != 4)
-        line.error(
-            fmt::format("expected 4 fields (index, x, y, z), found {}; fix the line or the "
-                        "header ({})",
-                        line.size(), header.where()));
-      record_index(line, v + 1, "vertex", "vertices");
+      const VegLine& line = record(first, v, header, 4, "index, x, y, z", "vertex", "vertices");
       for (int k = 0; k < 3; ++k) {
         const double c =
             line.file->number(*line.line, 1 + k, fmt::format("the {} coordinate", kAxes[k]));
@@ -260,13 +262,8 @@ class VegReader {
     elements_.resize(4, count);
     element_lines_.resize(count);
     for (int e = 0; e < count; ++e) {
-      const VegLine& line = lines_[first + e];
-      if (line.size() != 5)
-        line.error(
-            fmt::format("expected 5 fields (index and 4 vertices), found {}; fix the line "
-                        "or the header ({})",
-                        line.size(), header.where()));
-      record_index(line, e + 1, "element", "elements");
+      const VegLine& line =
+          record(first, e, header, 5, "index and 4 vertices", "element", "elements");
       for (int a = 0; a < 4; ++a) {
         const long long v = line.file->integer(*line.line, 1 + a, "a vertex number");
         if (v < 1 || v > vertices_.cols())
