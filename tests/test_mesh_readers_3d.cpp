@@ -507,6 +507,7 @@ TEST_F(MeshFiles, VegIncludeCycleDepthMissing) {
   expect_error("d0.veg", "d16.veg:1: *INCLUDE nests deeper than 16 files");
   write("main.veg", "*INCLUDE gone.veg\n");
   expect_error("main.veg", "gone.veg: mesh file not found");
+  expect_error("main.veg", "(included at main.veg:1)");
 }
 
 TEST_F(MeshFiles, VegMissingSections) {

@@ -67,7 +67,12 @@ class VegText {
                         "fewer levels",
                         kMaxIncludeDepth));
     }
-    files_.push_back(std::make_unique<TextLines>(file, name, /*commas=*/true));
+    try {
+      files_.push_back(std::make_unique<TextLines>(file, name, /*commas=*/true));
+    } catch (const Error& e) {
+      if (!from) throw;
+      fail("{} (included at {})", e.what(), from->where());
+    }
     paths_.push_back(file);
     const TextLines& text = *files_.back();
     bytes_ += text.bytes();
