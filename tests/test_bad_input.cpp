@@ -367,6 +367,28 @@ TEST_F(BadInput, TruncatedOrInconsistentTriangleFiles) {
   expect_error("modes s.toml", {"grid.ele: mesh file not found"});
 }
 
+// The 3D readers refuse what they cannot read before any work, through the CLI as every reader.
+TEST_F(BadInput, Unreadable3dMeshFiles) {
+  const std::string tets = "5 3 0 0\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n5 1 1 1\n";
+  write("s.toml", beam_scene("tet.ele"));
+  write("tet.node", tets);
+  write("tet.ele", "1 10 0\n1 1 2 3 4 5 5 5 5 5 5\n");
+  expect_error("modes s.toml", {"tet.ele:1: the tetrahedra have 10 nodes (second order)",
+                                "re-run tetgen without -o2"});
+  write("s.toml", beam_scene("cube.veg"));
+  write("cube.veg", "*VERTICES\n" + tets + "*ELEMENTS\nCUBIC\n1 8 0\n1 1 2 3 4 5 5 5 5\n");
+  expect_error("modes s.toml", {"cube.veg:9: the elements are CUBIC", "tetrahedralize"});
+  write("cube.veg", "*VERTICES\n" + tets + "*ELEMENTS\nTET\n1 4 0\n1 1 2 3 4\n" +
+                        "*MATERIAL gel\nNEOHOOKEAN, 1000, 1e5, 1e6\n");
+  expect_error("modes s.toml", {"cube.veg:13: material 'gel' is of kind NEOHOOKEAN"});
+  write("s.toml", beam_scene("hex.msh"));
+  write("hex.msh",
+        "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n5\n1 0 0 0\n2 1 0 0\n3 0 1 0\n"
+        "4 0 0 1\n5 1 1 1\n$EndNodes\n$Elements\n2\n1 4 2 1 1 1 2 3 4\n"
+        "2 5 2 1 1 1 2 3 4 5 5 5 5\n$EndElements\n");
+  expect_error("modes s.toml", {"hex.msh:15: element 2 has gmsh type 5 (8-node hexahedron)"});
+}
+
 TEST_F(BadInput, DegenerateTriangleIsRefused) {
   write("s.toml", beam_scene("grid.msh"));
   // Node 5 moved onto the line y = 0 between nodes 1 and 2: triangle 0 (1, 2, 5) is flat.

@@ -14,12 +14,16 @@
 //   - clockwise (negatively oriented) element             -> fixed: its last two vertices are
 //                                                            swapped, so every element is
 //                                                            counter-clockwise (orientation is a
-//                                                            file convention, not geometry)
+//                                                            file convention, not geometry); in
+//                                                            3D one warning gives the count
 //   - two elements with the same vertex set               -> error
-//   - an edge (face in 3D) shared by more than two elements -> error (the mesh overlaps itself)
+//   - an edge (face in 3D) shared by more than two elements, or two elements on the same side of
+//     their shared edge (face)                            -> error (the mesh overlaps itself)
 //   - two used vertices at the same position (within 1e-12 h) -> error (they would split the mesh)
 //   - group vertex index out of range                     -> error; groups are sorted and made
 //                                                            unique
+//   - element group or file material index out of range   -> error (a reader bug); element
+//                                                            groups are sorted and made unique
 //   - unused vertices                                     -> kept unchanged (the scene refers to
 //                                                            vertices by index); see
 //                                                            unused_vertices, the FEM layer fixes
