@@ -3,6 +3,7 @@
 // follow the rows), each asserting that the message names the file and the line.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -508,6 +509,18 @@ TEST_F(MeshFiles, VegIncludeCycleDepthMissing) {
   write("main.veg", "*INCLUDE gone.veg\n");
   expect_error("main.veg", "gone.veg: mesh file not found");
   expect_error("main.veg", "(included at main.veg:1)");
+}
+
+TEST_F(MeshFiles, VegIncludesBoundedTogether) {
+  // Each file is under the limit, but the .veg and its includes together are not; an empty
+  // include counts 1 KiB.
+  ::setenv("STVKC_MAX_INPUT_BYTES", "4000", 1);
+  std::string fan;
+  for (int k = 0; k < 4; ++k) fan += "*INCLUDE empty.veg\n";
+  write("fan.veg", fan);
+  write("empty.veg", "");
+  expect_error("fan.veg", "empty.veg: the .veg file and its includes hold 4096 bytes so far");
+  ::unsetenv("STVKC_MAX_INPUT_BYTES");
 }
 
 TEST_F(MeshFiles, VegMissingSections) {

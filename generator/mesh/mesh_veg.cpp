@@ -75,12 +75,14 @@ class VegText {
     }
     paths_.push_back(file);
     const TextLines& text = *files_.back();
-    bytes_ += text.bytes();
+    // Every file counts at least 1 KiB, so that a fan of includes of empty files is bounded by the
+    // same limit (a million files at the default) rather than only by the time it takes.
+    bytes_ += std::max<std::uintmax_t>(text.bytes(), 1024);
     const std::uintmax_t limit = input_limit(kMaxMeshBytes);
     if (bytes_ > limit)
       fail(
-          "{}: the .veg file and its includes hold {} bytes so far, more than the limit of {} for "
-          "a mesh; set {} to read a larger mesh",
+          "{}: the .veg file and its includes hold {} bytes so far (each file counted as at least "
+          "1 KiB), more than the limit of {} for a mesh; set {} to read a larger mesh",
           name, bytes_, limit, kMaxInputSetting);
     chain_.push_back(key);
     for (const TextLine& line : text.lines()) {
