@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common/error.hpp"
+#include "fem_test_util.hpp"
 #include "mesh/mesh.hpp"
 #include "mesh/mesh_check.hpp"
 #include "mesh/mesh_io.hpp"
@@ -251,9 +252,9 @@ const std::vector<std::array<double, 3>> kCorner = {
 
 TEST(MeshCheck3d, InvertedTetrahedraReorderedAndReported) {
   Mesh mesh = make_mesh3d(kCorner, {{0, 1, 2, 3}, {1, 2, 4, 3}});
-  testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStderr();
   check_mesh(mesh);
-  const std::string warning = testing::internal::GetCapturedStderr();
+  const std::string warning = ::testing::internal::GetCapturedStderr();
   Eigen::MatrixXi expected(4, 2);
   expected << 0, 1, 1, 2, 2, 3, 3, 4;  // (1, 2, 4, 3) became (1, 2, 3, 4)
   EXPECT_EQ(mesh.elements, expected);
@@ -262,14 +263,14 @@ TEST(MeshCheck3d, InvertedTetrahedraReorderedAndReported) {
             "tetrahedron 1 first; they were reordered by swapping their last two vertices (a file "
             "convention: nothing to do if the file's writer orders them so)\n");
   // Checked again, nothing is left to reorder, so nothing is reported.
-  testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStderr();
   check_mesh(mesh);
-  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
   // 2D stays silent about clockwise triangles, as it always was.
   Mesh flat = make_mesh({{0, 0}, {1, 0}, {1, 1}}, {{0, 2, 1}});
-  testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStderr();
   check_mesh(flat);
-  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
 }
 
 TEST(MeshCheck3d, ZeroVolumeTetrahedron) {
@@ -341,6 +342,28 @@ TEST(MeshCheck3d, ElementGroupsAndMaterialsChecked) {
   mesh.element_material = {0, 0};
   mesh.element_groups["bad"] = {2};
   EXPECT_NE(error_of(mesh).find("element group 'bad' refers to tetrahedron 2"), std::string::npos);
+}
+
+TEST(MeshCheck3d, BoxMeshPassesAndItsMirrorIsReordered) {
+  // 72 jittered tetrahedra of a conforming box: every interior face is shared by two tetrahedra
+  // from opposite sides, so the facet check passes, and nothing is reordered or reported.
+  Mesh box = testing::box_mesh(3, 2, 2, 1.5, 1.0, 0.8, 0.15);
+  const Mesh before = box;
+  ::testing::internal::CaptureStderr();
+  check_mesh(box);
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(box.elements, before.elements);
+  // Every tetrahedron written with its first two vertices swapped: all are inverted, all are
+  // turned back (to another, equally positive order), and one warning counts them.
+  Mesh mirrored = before;
+  mirrored.element_lines.assign(mirrored.num_elements(), 0);
+  mirrored.elements.row(0).swap(mirrored.elements.row(1));
+  ::testing::internal::CaptureStderr();
+  check_mesh(mirrored);
+  EXPECT_NE(::testing::internal::GetCapturedStderr().find(
+                "stvkc: warning: box: 72 of 72 tetrahedra were inverted (negative volume), "
+                "tetrahedron 0 first"),
+            std::string::npos);
 }
 
 }  // namespace
