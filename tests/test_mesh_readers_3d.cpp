@@ -184,6 +184,49 @@ TEST_F(MeshFiles, GmshTrianglesOutOfPlaneSuggestTetrahedra) {
   expect_error("bent.msh", "its volume with tetrahedra");
 }
 
+// What the real programs write, when they are installed (Debian's gmsh and tetgen): a box meshed
+// by gmsh in both formats, and TetGen's Delaunay tetrahedra of a point grid.
+TEST_F(MeshFiles, WrittenByGmshAndTetgen) {
+  if (std::system("command -v gmsh >/dev/null && command -v tetgen >/dev/null") != 0)
+    GTEST_SKIP() << "gmsh or tetgen is not installed";
+  write("box.geo",
+        "SetFactory(\"OpenCASCADE\");\nBox(1) = {0, 0, 0, 1, 0.2, 0.2};\n"
+        "Physical Volume(\"beam\") = {1};\nPhysical Surface(\"clamp\") = {1};\n"
+        "Mesh.CharacteristicLengthMax = 0.1;\n");
+  write("grid.node",
+        "12 3 0 0\n1 0 0 0\n2 0 0 0.2\n3 0 0.2 0\n4 0 0.2 0.2\n5 0.5 0 0\n"
+        "6 0.5 0 0.2\n7 0.5 0.2 0\n8 0.5 0.2 0.2\n9 1 0 0\n10 1 0 0.2\n"
+        "11 1 0.2 0\n12 1 0.2 0.2\n");
+  const std::string dir = dir_.string();
+  ASSERT_EQ(
+      std::system(fmt::format("cd '{}' && (gmsh -3 box.geo -format msh41 -o v41.msh && gmsh -3 "
+                              "box.geo -format msh22 -o v22.msh && tetgen -Q grid.node) "
+                              ">/dev/null 2>&1",
+                              dir)
+                      .c_str()),
+      0);
+  Mesh v41 = read_mesh(dir_ / "v41.msh", "v41.msh");
+  Mesh v22 = read_mesh(dir_ / "v22.msh", "v22.msh");
+  EXPECT_EQ(v41.dim, 3);
+  EXPECT_EQ(v41.vertices, v22.vertices);
+  EXPECT_EQ(v41.elements, v22.elements);
+  EXPECT_EQ(v41.groups, v22.groups);
+  EXPECT_EQ(v41.element_groups, v22.element_groups);
+  EXPECT_EQ(static_cast<int>(v41.element_groups.at("beam").size()), v41.num_elements());
+  for (int v : v41.groups.at("clamp")) EXPECT_EQ(v41.vertices(0, v), 0.0);
+  // Both writers orient their tetrahedra positively: nothing to reorder, nothing to report.
+  ::testing::internal::CaptureStderr();
+  const Mesh before = v41;
+  check_mesh(v41);
+  EXPECT_EQ(v41.elements, before.elements);
+  Mesh tets = read_mesh(dir_ / "grid.1.ele", "grid.1.ele");
+  const Mesh tets_before = tets;
+  check_mesh(tets);
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(tets.elements, tets_before.elements);
+  EXPECT_EQ(tets.num_vertices(), 12);
+}
+
 // ---- TetGen ---------------------------------------------------------------------------------
 
 // Numbered from 1, with an attribute and a boundary marker per vertex and a region attribute per
