@@ -637,7 +637,7 @@ TEST_F(MeshFiles, BouNotAnInteger) {
 
 TEST_F(MeshFiles, BouMissing) {
   const std::string message = bou_error(dir_ / "gone.bou", 5);
-  EXPECT_NE(message.find("gone.bou: mesh file not found"), std::string::npos) << message;
+  EXPECT_NE(message.find("gone.bou: fixed-vertex file not found"), std::string::npos) << message;
 }
 
 }  // namespace

@@ -4,13 +4,16 @@
 
 #include <algorithm>
 
+#include "mesh/mesh_io.hpp"
 #include "mesh/text_lines.hpp"
 
 namespace stvkc {
 
 std::vector<int> read_bou(const std::filesystem::path& file, const std::string& display_name,
                           int num_vertices) {
-  const TextLines bou(file, display_name, /*commas=*/true);
+  const TextLines bou(read_mesh_text(file, display_name, "fixed-vertex file",
+                                     "check the constraint's .bou path in the scene"),
+                      display_name, /*commas=*/true);
   std::vector<int> vertices;
   for (const TextLine& line : bou.lines())
     for (size_t k = 0; k < line.tokens.size(); ++k) {

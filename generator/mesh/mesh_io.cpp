@@ -45,12 +45,13 @@ std::string lower_extension(const std::filesystem::path& file) {
 
 }  // namespace
 
-std::string read_mesh_text(const std::filesystem::path& file, const std::string& display_name) {
+std::string read_mesh_text(const std::filesystem::path& file, const std::string& display_name,
+                           const char* what, const char* fix) {
   InputFile in;
   in.path = file;
   in.display = display_name;
-  in.what = "mesh file";
-  in.fix = "check the mesh path in the scene";
+  in.what = what;
+  in.fix = fix;
   in.limit = kMaxMeshBytes;
   in.text = true;
   in.looked_at = looked_at(file, display_name);

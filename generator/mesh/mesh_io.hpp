@@ -17,7 +17,10 @@ namespace stvkc {
 Mesh read_mesh(const std::filesystem::path& file, const std::string& display_name);
 
 // The whole text of a mesh file; a missing or unreadable file is an error naming display_name.
-std::string read_mesh_text(const std::filesystem::path& file, const std::string& display_name);
+// `what` and `fix` name the file in those messages (a .bou is a "fixed-vertex file").
+std::string read_mesh_text(const std::filesystem::path& file, const std::string& display_name,
+                           const char* what = "mesh file",
+                           const char* fix = "check the mesh path in the scene");
 
 // The SHA-256 a model records for its mesh: of the file, for Triangle and TetGen files of both the
 // .node and the .ele (either one names the pair, and an edited .node changes the mesh as much),

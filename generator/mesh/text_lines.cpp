@@ -36,9 +36,10 @@ std::vector<TextLine> data_lines(std::string_view text, bool commas) {
 }
 
 TextLines::TextLines(const std::filesystem::path& path, std::string name, bool commas)
-    : name_(std::move(name)),
-      text_(read_mesh_text(path, name_)),
-      lines_(data_lines(text_, commas)) {}
+    : TextLines(read_mesh_text(path, name), name, commas) {}
+
+TextLines::TextLines(std::string text, std::string name, bool commas)
+    : name_(std::move(name)), text_(std::move(text)), lines_(data_lines(text_, commas)) {}
 
 void TextLines::error(int line, const std::string& message) const {
   fail("{}:{}: {}", name_, line, message);

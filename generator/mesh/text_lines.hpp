@@ -23,6 +23,8 @@ std::vector<TextLine> data_lines(std::string_view text, bool commas);
 class TextLines {
  public:
   TextLines(const std::filesystem::path& path, std::string name, bool commas = false);
+  // The same from a text already read (a file with its own messages for being missing).
+  TextLines(std::string text, std::string name, bool commas);
   // The tokens point into the text, which a move of a short string would not carry along.
   TextLines(const TextLines&) = delete;
   TextLines& operator=(const TextLines&) = delete;
