@@ -112,8 +112,9 @@ TEST(MeshCheck, DuplicateVertices) {
   Mesh mesh = make_mesh({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {1, 0}, {2, 0}, {2, 1}, {1, 1}},
                         {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 7}});
   EXPECT_EQ(error_of(mesh),
-            "t.msh: vertices 1 and 4 are at the same position (1, 0), so the mesh is split "
-            "there; merge them (in gmsh: Coherence Mesh) and fix the mesh");
+            "t.msh:12: vertices 1 and 4 are at the same position (1, 0), so the mesh is split "
+            "there: triangle 2 uses vertex 4, triangle 0 (line 10) uses vertex 1; merge them (in "
+            "gmsh: Coherence Mesh) and fix the mesh");
   // Within 1e-12 h of each other counts as the same position.
   mesh.vertices(0, 4) = 1 + 1e-13;
   EXPECT_NE(error_of(mesh).find("vertices 1 and 4"), std::string::npos);
@@ -311,8 +312,9 @@ TEST(MeshCheck3d, DuplicateVertices) {
   std::vector<std::array<double, 3>> vertices = kCorner;
   vertices.push_back({1, 0, 0});
   EXPECT_EQ(error_of(make_mesh3d(vertices, {{0, 1, 2, 3}, {5, 2, 3, 4}})),
-            "t.veg: vertices 1 and 5 are at the same position (1, 0, 0), so the mesh is split "
-            "there; merge them (in gmsh: Coherence Mesh) and fix the mesh");
+            "t.veg:11: vertices 1 and 5 are at the same position (1, 0, 0), so the mesh is split "
+            "there: tetrahedron 1 uses vertex 5, tetrahedron 0 (line 10) uses vertex 1; merge "
+            "them (in gmsh: Coherence Mesh) and fix the mesh");
 }
 
 TEST(MeshCheck3d, UnusedVerticesKept) {

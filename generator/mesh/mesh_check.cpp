@@ -32,6 +32,13 @@ std::string where(const Mesh& mesh, int element) {
   return mesh.source;
 }
 
+// " (line 12)" for another element than the one a message starts with, when its line is known.
+std::string line_note(const Mesh& mesh, int element) {
+  return where(mesh, element) == mesh.source
+             ? std::string()
+             : fmt::format(" (line {})", mesh.element_lines[element]);
+}
+
 const char* element_word(int dim) { return dim == 2 ? "triangle" : "tetrahedron"; }
 const char* element_words(int dim) { return dim == 2 ? "triangles" : "tetrahedra"; }
 
@@ -151,12 +158,9 @@ void check_duplicate_elements(const Mesh& mesh) {
   for (size_t k = 1; k < sets.size(); ++k)
     if (sets[k].first == sets[k - 1].first) {
       const int first = sets[k - 1].second, second = sets[k].second;
-      const std::string first_line = where(mesh, first) == mesh.source
-                                         ? std::string()
-                                         : fmt::format(" (line {})", mesh.element_lines[first]);
       fail("{}: {} {} has the same vertices ({}) as {} {}{}; remove one of them",
            where(mesh, second), element_word(mesh.dim), second, vertex_list(mesh, second),
-           element_word(mesh.dim), first, first_line);
+           element_word(mesh.dim), first, line_note(mesh, first));
     }
 }
 
@@ -227,9 +231,10 @@ void check_duplicate_vertices(const Mesh& mesh, const std::vector<std::array<int
     min_edge = std::min(min_edge, (mesh.vertices.col(i) - mesh.vertices.col(j)).norm());
   // Cells about one edge long hold a few vertices each; the floor bounds the cell count.
   const double cell = std::max({min_edge, 1e-9 * extent, tolerance, 1e-300});
-  std::vector<bool> used(mesh.num_vertices(), false);
-  for (int e = 0; e < mesh.num_elements(); ++e)
-    for (int a = 0; a < mesh.elements.rows(); ++a) used[mesh.elements(a, e)] = true;
+  // The first element that uses each vertex (-1: unused), to give the message file lines.
+  std::vector<int> user(mesh.num_vertices(), -1);
+  for (int e = mesh.num_elements() - 1; e >= 0; --e)
+    for (int a = 0; a < mesh.elements.rows(); ++a) user[mesh.elements(a, e)] = e;
 
   using Key = std::array<long long, 3>;
   std::map<Key, std::vector<int>> cells;
@@ -240,9 +245,9 @@ void check_duplicate_vertices(const Mesh& mesh, const std::vector<std::array<int
     return key;
   };
   for (int v = 0; v < mesh.num_vertices(); ++v)
-    if (used[v]) cells[key_of(v)].push_back(v);
+    if (user[v] >= 0) cells[key_of(v)].push_back(v);
   for (int v = 0; v < mesh.num_vertices(); ++v) {
-    if (!used[v]) continue;
+    if (user[v] < 0) continue;
     const Key key = key_of(v);
     const int dz = mesh.dim == 3 ? 1 : 0;
     for (long long x = -1; x <= 1; ++x)
@@ -254,10 +259,13 @@ void check_duplicate_vertices(const Mesh& mesh, const std::vector<std::array<int
             if (u < v && (mesh.vertices.col(u) - mesh.vertices.col(v)).norm() <= tolerance)
               fail(
                   "{}: vertices {} and {} are at the same position ({}), so the mesh is split "
-                  "there; merge them (in gmsh: Coherence Mesh) and fix the mesh",
-                  mesh.source, u, v,
+                  "there: {} {} uses vertex {}, {} {}{} uses vertex {}; merge them (in gmsh: "
+                  "Coherence Mesh) and fix the mesh",
+                  where(mesh, user[v]), u, v,
                   fmt::join(mesh.vertices.col(v).data(), mesh.vertices.col(v).data() + mesh.dim,
-                            ", "));
+                            ", "),
+                  element_word(mesh.dim), user[v], v, element_word(mesh.dim), user[u],
+                  line_note(mesh, user[u]), u);
         }
   }
 }
