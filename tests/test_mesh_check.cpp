@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common/error.hpp"
+#include "fem_test_util.hpp"
 #include "mesh/mesh.hpp"
 #include "mesh/mesh_check.hpp"
 #include "mesh/mesh_io.hpp"
@@ -17,22 +18,28 @@
 namespace stvkc {
 namespace {
 
-// A 2D mesh from coordinate pairs and vertex triples, as if read from t.msh with triangle e on
-// line 10 + e.
-Mesh make_mesh(const std::vector<std::array<double, 2>>& vertices,
-               const std::vector<std::array<int, 3>>& triangles) {
+// A mesh of simplices in D dimensions, as if read from `source` with element e on line 10 + e.
+template <size_t D>
+Mesh simplex_mesh(const char* source, const std::vector<std::array<double, D>>& vertices,
+                  const std::vector<std::array<int, D + 1>>& elements) {
   Mesh mesh;
-  mesh.dim = 2;
-  mesh.source = "t.msh";
-  mesh.vertices.resize(2, static_cast<int>(vertices.size()));
+  mesh.dim = static_cast<int>(D);
+  mesh.source = source;
+  mesh.vertices.resize(D, static_cast<int>(vertices.size()));
   for (size_t v = 0; v < vertices.size(); ++v)
-    mesh.vertices.col(static_cast<int>(v)) << vertices[v][0], vertices[v][1];
-  mesh.elements.resize(3, static_cast<int>(triangles.size()));
-  for (size_t e = 0; e < triangles.size(); ++e) {
-    for (int a = 0; a < 3; ++a) mesh.elements(a, static_cast<int>(e)) = triangles[e][a];
+    for (size_t k = 0; k < D; ++k) mesh.vertices(k, v) = vertices[v][k];
+  mesh.elements.resize(D + 1, static_cast<int>(elements.size()));
+  for (size_t e = 0; e < elements.size(); ++e) {
+    for (size_t a = 0; a <= D; ++a) mesh.elements(a, e) = elements[e][a];
     mesh.element_lines.push_back(10 + static_cast<int>(e));
   }
   return mesh;
+}
+
+// A 2D mesh from coordinate pairs and vertex triples, from t.msh.
+Mesh make_mesh(const std::vector<std::array<double, 2>>& vertices,
+               const std::vector<std::array<int, 3>>& triangles) {
+  return simplex_mesh<2>("t.msh", vertices, triangles);
 }
 
 // The unit square split along its diagonal 0-2, counter-clockwise.
@@ -105,8 +112,9 @@ TEST(MeshCheck, DuplicateVertices) {
   Mesh mesh = make_mesh({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {1, 0}, {2, 0}, {2, 1}, {1, 1}},
                         {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 7}});
   EXPECT_EQ(error_of(mesh),
-            "t.msh: vertices 1 and 4 are at the same position (1, 0), so the mesh is split "
-            "there; merge them (in gmsh: Coherence Mesh) and fix the mesh");
+            "t.msh:12: vertices 1 and 4 are at the same position (1, 0), so the mesh is split "
+            "there: triangle 2 uses vertex 4, triangle 0 (line 10) uses vertex 1; merge them (in "
+            "gmsh: Coherence Mesh) and fix the mesh");
   // Within 1e-12 h of each other counts as the same position.
   mesh.vertices(0, 4) = 1 + 1e-13;
   EXPECT_NE(error_of(mesh).find("vertices 1 and 4"), std::string::npos);
@@ -233,21 +241,10 @@ TEST(MeshCheck, Tetrahedra) {
 
 // ---- 3D: the same checks on tetrahedra ---------------------------------------------------------
 
-// A 3D mesh as if read from t.veg with tetrahedron e on line 10 + e.
+// A 3D mesh from coordinate triples and vertex quadruples, from t.veg.
 Mesh make_mesh3d(const std::vector<std::array<double, 3>>& vertices,
                  const std::vector<std::array<int, 4>>& tets) {
-  Mesh mesh;
-  mesh.dim = 3;
-  mesh.source = "t.veg";
-  mesh.vertices.resize(3, static_cast<int>(vertices.size()));
-  for (size_t v = 0; v < vertices.size(); ++v)
-    mesh.vertices.col(static_cast<int>(v)) << vertices[v][0], vertices[v][1], vertices[v][2];
-  mesh.elements.resize(4, static_cast<int>(tets.size()));
-  for (size_t e = 0; e < tets.size(); ++e) {
-    for (int a = 0; a < 4; ++a) mesh.elements(a, static_cast<int>(e)) = tets[e][a];
-    mesh.element_lines.push_back(10 + static_cast<int>(e));
-  }
-  return mesh;
+  return simplex_mesh<3>("t.veg", vertices, tets);
 }
 
 // The unit corner and a fifth vertex beyond its slanted face (1, 2, 3): two positive tetrahedra.
@@ -256,9 +253,9 @@ const std::vector<std::array<double, 3>> kCorner = {
 
 TEST(MeshCheck3d, InvertedTetrahedraReorderedAndReported) {
   Mesh mesh = make_mesh3d(kCorner, {{0, 1, 2, 3}, {1, 2, 4, 3}});
-  testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStderr();
   check_mesh(mesh);
-  const std::string warning = testing::internal::GetCapturedStderr();
+  const std::string warning = ::testing::internal::GetCapturedStderr();
   Eigen::MatrixXi expected(4, 2);
   expected << 0, 1, 1, 2, 2, 3, 3, 4;  // (1, 2, 4, 3) became (1, 2, 3, 4)
   EXPECT_EQ(mesh.elements, expected);
@@ -267,14 +264,14 @@ TEST(MeshCheck3d, InvertedTetrahedraReorderedAndReported) {
             "tetrahedron 1 first; they were reordered by swapping their last two vertices (a file "
             "convention: nothing to do if the file's writer orders them so)\n");
   // Checked again, nothing is left to reorder, so nothing is reported.
-  testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStderr();
   check_mesh(mesh);
-  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
   // 2D stays silent about clockwise triangles, as it always was.
   Mesh flat = make_mesh({{0, 0}, {1, 0}, {1, 1}}, {{0, 2, 1}});
-  testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStderr();
   check_mesh(flat);
-  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
 }
 
 TEST(MeshCheck3d, ZeroVolumeTetrahedron) {
@@ -315,8 +312,9 @@ TEST(MeshCheck3d, DuplicateVertices) {
   std::vector<std::array<double, 3>> vertices = kCorner;
   vertices.push_back({1, 0, 0});
   EXPECT_EQ(error_of(make_mesh3d(vertices, {{0, 1, 2, 3}, {5, 2, 3, 4}})),
-            "t.veg: vertices 1 and 5 are at the same position (1, 0, 0), so the mesh is split "
-            "there; merge them (in gmsh: Coherence Mesh) and fix the mesh");
+            "t.veg:11: vertices 1 and 5 are at the same position (1, 0, 0), so the mesh is split "
+            "there: tetrahedron 1 uses vertex 5, tetrahedron 0 (line 10) uses vertex 1; merge "
+            "them (in gmsh: Coherence Mesh) and fix the mesh");
 }
 
 TEST(MeshCheck3d, UnusedVerticesKept) {
@@ -346,6 +344,28 @@ TEST(MeshCheck3d, ElementGroupsAndMaterialsChecked) {
   mesh.element_material = {0, 0};
   mesh.element_groups["bad"] = {2};
   EXPECT_NE(error_of(mesh).find("element group 'bad' refers to tetrahedron 2"), std::string::npos);
+}
+
+TEST(MeshCheck3d, BoxMeshPassesAndItsMirrorIsReordered) {
+  // 72 jittered tetrahedra of a conforming box: every interior face is shared by two tetrahedra
+  // from opposite sides, so the facet check passes, and nothing is reordered or reported.
+  Mesh box = testing::box_mesh(3, 2, 2, 1.5, 1.0, 0.8, 0.15);
+  const Mesh before = box;
+  ::testing::internal::CaptureStderr();
+  check_mesh(box);
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(box.elements, before.elements);
+  // Every tetrahedron written with its first two vertices swapped: all are inverted, all are
+  // turned back (to another, equally positive order), and one warning counts them.
+  Mesh mirrored = before;
+  mirrored.element_lines.assign(mirrored.num_elements(), 0);
+  mirrored.elements.row(0).swap(mirrored.elements.row(1));
+  ::testing::internal::CaptureStderr();
+  check_mesh(mirrored);
+  EXPECT_NE(::testing::internal::GetCapturedStderr().find(
+                "stvkc: warning: box: 72 of 72 tetrahedra were inverted (negative volume), "
+                "tetrahedron 0 first"),
+            std::string::npos);
 }
 
 }  // namespace
