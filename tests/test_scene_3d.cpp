@@ -66,9 +66,11 @@ TEST(Scene3d, GravityAndTractionCarryTheirTotals) {
   EXPECT_NEAR(total(p.loads[1].force, 1, 3), 3000.0 * 0.01, 1e-12);
   EXPECT_NEAR(total(p.loads[1].force, 2, 3), -2000.0 * 0.01, 1e-12);
   // Only the tip vertices carry it.
-  for (int v = 0; v < p.mesh().num_vertices(); ++v)
-    if (p.mesh().vertices(0, v) < 1.0 - 1e-9)
+  for (int v = 0; v < p.mesh().num_vertices(); ++v) {
+    if (p.mesh().vertices(0, v) < 1.0 - 1e-9) {
       EXPECT_EQ(p.loads[1].force.segment<3>(3 * v).norm(), 0.0) << "vertex " << v;
+    }
+  }
 }
 
 TEST(Scene3d, ABoxWithZBoundsSelectsAFace) {

@@ -65,10 +65,11 @@ Basis build_basis(const Problem& p, const BasisOptions& options) {
         std::min(available, fem.num_free()), fem.num_free());
   Progress progress("basis", 3, options.progress);
   const SparseMatrix K0 = fem.rest_stiffness();
-  const Modes modes = linear_modes(K0, M, k);
+  const SparseLdlt* K0_ldlt = p.K0_ldlt.get();
+  const Modes modes = linear_modes(K0, M, k, K0_ldlt);
   progress.update(1);
   Eigen::MatrixXd derivatives;
-  if (spec.modal_derivatives) derivatives = modal_derivatives(fem, K0, modes.vectors);
+  if (spec.modal_derivatives) derivatives = modal_derivatives(fem, K0, modes.vectors, K0_ldlt);
   progress.update(2);
   const Eigen::MatrixXd X =
       weighted_modes_and_derivatives(modes.vectors, modes.eigenvalues, derivatives);
@@ -76,11 +77,12 @@ Basis build_basis(const Problem& p, const BasisOptions& options) {
   if (spec.load_vectors) {
     Eigen::MatrixXd forces(fem.num_free(), num_loads);
     for (int l = 0; l < num_loads; ++l) forces.col(l) = fem.dofs().restrict(p.loads[l].force);
-    const LoadVectors lv = static_load_vectors(K0, M, forces, scene_name);
+    const LoadVectors lv = static_load_vectors(K0, M, forces, scene_name, K0_ldlt);
     for (const std::string& n : lv.notes) fmt::print(stderr, "stvkc: warning: {}\n", n);
     if (spec.modal_derivatives) {
       const Eigen::MatrixXd D =
-          weighted_load_derivatives(fem, K0, modes.vectors, modes.eigenvalues, lv.vectors);
+          weighted_load_derivatives(fem, K0, modes.vectors, modes.eigenvalues, lv.vectors,
+                                    K0_ldlt);
       Eigen::MatrixXd candidates(X.rows(), X.cols() + D.cols());
       candidates << X, D;
       b.U = basis_with_load_vectors(lv.vectors, candidates, M, spec.size, what);

@@ -24,14 +24,20 @@ void deflate(Eigen::MatrixXd& Y, const Eigen::MatrixXd& L, const SparseMatrix& M
 }  // namespace
 
 LoadVectors static_load_vectors(const SparseMatrix& K0, const SparseMatrix& M,
-                                const Eigen::MatrixXd& forces, const std::string& what) {
+                                const Eigen::MatrixXd& forces, const std::string& what,
+                                const SparseLdlt* K0_ldlt) {
   LoadVectors out;
   out.vectors.resize(forces.rows(), 0);
   if (forces.cols() == 0) return out;
-  Eigen::SimplicialLDLT<SparseMatrix> solver(K0);
-  if (solver.info() != Eigen::Success)
-    fail("{}: load vectors: K0 cannot be factorized; is the model constrained?", what);
-  const Eigen::MatrixXd S = solver.solve(forces);
+  Eigen::MatrixXd S;
+  if (K0_ldlt) {
+    S = K0_ldlt->solve(forces);
+  } else {
+    const SparseLdlt solver(K0);
+    if (solver.info() != Eigen::Success)
+      fail("{}: load vectors: K0 cannot be factorized; is the model constrained?", what);
+    S = solver.solve(forces);
+  }
   for (Eigen::Index k = 0; k < S.cols(); ++k) {
     Eigen::MatrixXd col = S.col(k);  // one column: deflate works on matrices
     const double before = std::sqrt(std::max(0.0, col.col(0).dot(M * col.col(0))));
@@ -60,7 +66,8 @@ LoadVectors static_load_vectors(const SparseMatrix& K0, const SparseMatrix& M,
 
 Eigen::MatrixXd weighted_load_derivatives(const Fem& fem, const SparseMatrix& K0,
                                           const Eigen::MatrixXd& modes,
-                                          const Eigen::VectorXd& lambda, const Eigen::MatrixXd& L) {
+                                          const Eigen::VectorXd& lambda, const Eigen::MatrixXd& L,
+                                          const SparseLdlt* K0_ldlt) {
   const int k = static_cast<int>(modes.cols()), nl = static_cast<int>(L.cols());
   Eigen::MatrixXd out(modes.rows(), k * nl);
   if (nl == 0) return out;
@@ -68,7 +75,7 @@ Eigen::MatrixXd weighted_load_derivatives(const Fem& fem, const SparseMatrix& K0
   // assembly per pair, small beside the factorization of K0 that all pairs share.
   Eigen::MatrixXd psi(modes.rows(), k + nl);
   psi << modes, L;
-  const Eigen::MatrixXd D = modal_derivatives(fem, K0, psi);
+  const Eigen::MatrixXd D = modal_derivatives(fem, K0, psi, K0_ldlt);
   for (int l = 0; l < nl; ++l) {
     const double lambda_s = L.col(l).dot(K0 * L.col(l));
     for (int i = 0; i < k; ++i)

@@ -17,25 +17,33 @@ namespace {
 class CholeskyShiftInvert {
  public:
   using Scalar = double;
-  CholeskyShiftInvert(const SparseMatrix& K, const SparseMatrix& M) : K_(K), M_(M) {}
+  CholeskyShiftInvert(const SparseMatrix& K, const SparseMatrix& M, const SparseLdlt* K_ldlt)
+      : K_(K), M_(M), K_ldlt_(K_ldlt) {}
   Eigen::Index rows() const { return K_.rows(); }
   Eigen::Index cols() const { return K_.cols(); }
   void set_shift(double sigma) {
+    if (sigma == 0.0 && K_ldlt_) {
+      active_ = K_ldlt_;
+      return;
+    }
     const SparseMatrix A = K_ - sigma * M_;
     solver_.compute(A);
     if (solver_.info() != Eigen::Success)
       fail("modes: K0 − σM cannot be factorized; is the model constrained against rigid motion?");
+    active_ = &solver_;
   }
   void perform_op(const double* x_in, double* y_out) const {
     Eigen::Map<const Eigen::VectorXd> x(x_in, rows());
     Eigen::Map<Eigen::VectorXd> y(y_out, rows());
-    y = solver_.solve(x);
+    y = active_->solve(x);
   }
 
  private:
   const SparseMatrix& K_;
   const SparseMatrix& M_;
-  Eigen::SimplicialLDLT<SparseMatrix> solver_;
+  const SparseLdlt* K_ldlt_;
+  SparseLdlt solver_;
+  const SparseLdlt* active_ = &solver_;
 };
 
 }  // namespace
@@ -44,11 +52,12 @@ Eigen::VectorXd Modes::frequencies_hz() const {
   return eigenvalues.cwiseMax(0.0).cwiseSqrt() / (2.0 * std::numbers::pi);
 }
 
-Modes linear_modes(const SparseMatrix& K0, const SparseMatrix& M, int count) {
+Modes linear_modes(const SparseMatrix& K0, const SparseMatrix& M, int count,
+                   const SparseLdlt* K0_ldlt) {
   const int n = static_cast<int>(K0.rows());
   if (count < 1 || count >= n)
     fail("modes: {} modes asked for a model with {} free DOFs; ask for 1 to {}", count, n, n - 1);
-  CholeskyShiftInvert op(K0, M);
+  CholeskyShiftInvert op(K0, M, K0_ldlt);
   Spectra::SparseSymMatProd<double> Bop(M);
   const int ncv = std::min(n, std::max(2 * count + 1, count + 20));
   Spectra::SymGEigsShiftSolver<CholeskyShiftInvert, Spectra::SparseSymMatProd<double>,

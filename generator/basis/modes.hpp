@@ -3,7 +3,7 @@
 // the free DOFs, by Spectra's shift-invert Lanczos with a sparse Cholesky of K0 − σM.
 #include <Eigen/Core>
 
-#include "fem/stvk_fem.hpp"
+#include "fem/rest_factor.hpp"
 
 namespace stvkc {
 
@@ -13,6 +13,9 @@ struct Modes {
   Eigen::VectorXd frequencies_hz() const;
 };
 
-Modes linear_modes(const SparseMatrix& K0, const SparseMatrix& M, int count);
+// K0_ldlt: K0's factorization where the caller has it (Problem::K0_ldlt), used for the shift σ = 0
+// instead of factorizing again.
+Modes linear_modes(const SparseMatrix& K0, const SparseMatrix& M, int count,
+                   const SparseLdlt* K0_ldlt = nullptr);
 
 }  // namespace stvkc

@@ -43,14 +43,15 @@ Problem make_problem(Scene scene) {
           "check the units (SI: Pa, kg/m^3, m)",
           scene.file.filename().string(), m.youngs_modulus, m.density, m.thickness);
     }
-    const Eigen::SimplicialLDLT<SparseMatrix> ldlt(K0);
-    if (ldlt.info() != Eigen::Success ||
-        !(ldlt.vectorD().minCoeff() > 1e-11 * ldlt.vectorD().maxCoeff()))
+    auto ldlt = std::make_shared<SparseLdlt>(K0);
+    if (ldlt->info() != Eigen::Success ||
+        !(ldlt->vectorD().minCoeff() > 1e-11 * ldlt->vectorD().maxCoeff()))
       fail(
           "{}: the [[constraints]] leave the body free to move rigidly (its stiffness is "
           "singular), e.g. rotate about a single fixed vertex, or a part of the mesh is held by "
           "no constraint; fix at least two vertices of every connected part",
           scene.file.filename().string());
+    p.K0_ldlt = std::move(ldlt);
   }
   p.loads = assemble_loads(*p.fem, scene);
   p.scene = std::move(scene);

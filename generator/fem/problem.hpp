@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "fem/loads.hpp"
+#include "fem/rest_factor.hpp"
 #include "fem/stvk_fem.hpp"
 #include "mesh/mesh.hpp"
 #include "scene/scene.hpp"
@@ -15,6 +16,7 @@ struct Problem {
   Scene scene;
   std::unique_ptr<Fem> fem;
   std::vector<NodalLoad> loads;
+  std::shared_ptr<const SparseLdlt> K0_ldlt;  // factorized by make_problem; shared, not copied
   const Mesh& mesh() const { return fem->mesh(); }
 };
 
