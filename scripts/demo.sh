@@ -3,9 +3,8 @@
 # full-space reference and the generated reduced solvers side by side and writes the table, the
 # error-against-time plot, the tracked-vertex plot and an animation. Then the same on Cook's
 # membrane, a small deformation (the animation magnified) where the third basis, with the static
-# response to the load (mdl), is the one that gets the static equilibrium right. Last, a 3D scene:
-# a soft gel bear of tetrahedra hanging under gravity, where the hanging sag is a stretch no low
-# mode holds, so only mdl gets it.
+# response to the load (mdl), is the one that gets the static equilibrium right. Last, the
+# cantilever in 3D: 1,620 tetrahedra, the same loads, the lit boundary surface in the animation.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
@@ -18,5 +17,5 @@ rm -rf "$out"
 ./build/stvkc report examples/cantilever/scene.toml --sizes 5,10,20,30 --bases lma,md -o "$out"
 ./build/stvkc report examples/cook_membrane/scene.toml --sizes 5,10,20 --bases lma,md,mdl \
   -o "$out/cook_membrane"
-./build/stvkc report examples/gummy_bear/scene.toml --sizes 5,10,20 --bases md,mdl \
-  -o "$out/gummy_bear"
+./build/stvkc report examples/cantilever_3d/scene.toml --sizes 5,10,20 --bases md \
+  -o "$out/cantilever_3d"

@@ -1,8 +1,8 @@
 // A gummy bear hanging from its head: an organic outline from the union of ellipsoids.
 // gmsh -3 -format msh22 bear.geo -o bear.msh
 SetFactory("OpenCASCADE");
-Mesh.CharacteristicLengthMax = 0.012;
-Mesh.CharacteristicLengthMin = 0.006;
+Mesh.CharacteristicLengthMax = 0.016;
+Mesh.CharacteristicLengthMin = 0.008;
 Mesh.Optimize = 1;
 // Body (z up), head, ears, arms, legs; metres.
 Sphere(1) = {0, 0, 0, 0.04};
