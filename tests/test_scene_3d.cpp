@@ -162,5 +162,24 @@ TEST(Scene3d, GroupMaterialsOverrideTheirElements) {
   EXPECT_NE(unknown.find("'free_half', 'near_clamp'"), std::string::npos) << unknown;
 }
 
+// The 3D examples load as their comments describe.
+TEST(Scene3d, ExampleScenesLoad) {
+  struct Example {
+    const char* scene;
+    int elements, free_dofs, materials;
+  };
+  for (const Example& e : {Example{"cantilever_3d", 1620, 3 * (31 * 16 - 16), 1},
+                           Example{"gummy_bear", 0, 0, 1},
+                           Example{"two_material_bar", 480, 3 * (21 * 9 - 9), 2}}) {
+    const Problem p = make_problem(read_scene(kSource / "examples" / e.scene / "scene.toml"));
+    EXPECT_EQ(p.fem->dim(), 3) << e.scene;
+    if (e.elements > 0) {
+      EXPECT_EQ(p.mesh().num_elements(), e.elements) << e.scene;
+      EXPECT_EQ(p.fem->num_free(), e.free_dofs) << e.scene;
+    }
+    EXPECT_EQ(dynamic_cast<const StvkFem<3>&>(*p.fem).num_materials(), e.materials) << e.scene;
+  }
+}
+
 }  // namespace
 }  // namespace stvkc
