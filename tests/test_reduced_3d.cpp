@@ -1,8 +1,13 @@
 // The reduced polynomial in 3D (issue 13): the Gram-product coefficients with six strain features
 // per tetrahedron equal direct projection, Uᵀ R(U q), Uᵀ K(U q) U and W(U q), on bases of linear
 // modes, modes with modal derivatives, and random vectors; and the 3D modal derivatives are the
-// second-order static response, checked against the stiffness's central differences.
+// second-order static response, checked against the stiffness's central differences and against
+// differences of static solves.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+
+#include <string>
+#include <utility>
 
 #include "basis/build_basis.hpp"
 #include "basis/mass_pca.hpp"
@@ -14,6 +19,8 @@
 #include "reduced/coefficients.hpp"
 #include "reduced/reduced_model.hpp"
 #include "reduced/reference_evaluator.hpp"
+#include "scene/scene_toml.hpp"
+#include "sim/static_solve.hpp"
 
 namespace stvkc {
 namespace {
@@ -120,6 +127,38 @@ TEST(Basis3d, StiffnessDerivativeMatchesCentralDifferencesOfTheStiffness) {
       // K is quadratic in u: central differences are exact up to round-off.
       EXPECT_LT(testing::relative_error(exact, fd), 1e-9) << i << "," << j;
     }
+}
+
+// As in 2D (Basis.ModalDerivativesAreTheSecondOrderStaticResponse): u(a) for the static load
+// K0 (a ψ_i + b ψ_j) is a ψ_i + b ψ_j + ½ (a² Φ_ii + 2ab Φ_ij + b² Φ_jj) + O(a³); central
+// differences of four static solves give Φ_ij. On the 3D cantilever, 20 × 2 × 2 cubes.
+TEST(Basis3d, ModalDerivativesAreTheSecondOrderStaticResponse) {
+  const std::string text = fmt::format(
+      "name = \"beam\"\n[mesh]\nfile = \"{}/examples/cantilever_3d/refine/beam_n2.msh\"\n"
+      "[material]\nyoungs_modulus = 1.0e7\npoisson_ratio = 0.3\ndensity = 1000.0\n"
+      "[[constraints]]\ngroup = \"clamp\"\n",
+      STVKC_SOURCE_DIR);
+  const Problem p = make_problem(parse_scene(text, "beam.toml"));
+  const Fem& fem = *p.fem;
+  const SparseMatrix K0 = fem.rest_stiffness(), M = fem.mass();
+  const Modes modes = linear_modes(K0, M, 3, p.K0_ldlt.get());
+  const Eigen::MatrixXd Phi = modal_derivatives(fem, K0, modes.vectors, p.K0_ldlt.get());
+  StaticOptions so;
+  so.tolerance = 1e-13;
+  so.progress = false;
+  const double h = 2e-4 / modes.vectors.cwiseAbs().maxCoeff();
+  for (auto [i, j] : {std::pair{0, 0}, std::pair{0, 1}, std::pair{1, 2}}) {
+    auto u = [&](double a, double b) {
+      const Eigen::VectorXd load = K0 * (a * modes.vectors.col(i) + b * modes.vectors.col(j));
+      return fem.dofs().restrict(solve_static(fem, fem.dofs().expand(load), so).u);
+    };
+    const Eigen::VectorXd fd = i == j ? Eigen::VectorXd((u(h, 0) + u(-h, 0)) / (h * h))
+                                      : Eigen::VectorXd((u(h, h) - u(h, -h) - u(-h, h) + u(-h, -h)) /
+                                                        (4 * h * h));
+    const double e = testing::relative_error(fd, Phi.col(pair_index(i, j)));
+    // The stencil's truncation, O(h²): measured 8.3e-8 (0, 0), 2.7e-7 (0, 1), 1.5e-6 (1, 2).
+    EXPECT_LT(e, 1e-5) << i << "," << j << ": " << e;
+  }
 }
 
 }  // namespace
