@@ -81,6 +81,14 @@ constexpr std::string_view load_kind_name(Load::Kind kind) {
   return kLoadKindNames[static_cast<std::size_t>(kind)];
 }
 
+// The key of each kind's vector, indexed by it: what the parser reads and messages name.
+inline constexpr std::array<std::string_view, 3> kLoadValueKeys = {"acceleration", "traction",
+                                                                   "force"};
+
+constexpr std::string_view load_value_key(Load::Kind kind) {
+  return kLoadValueKeys[static_cast<std::size_t>(kind)];
+}
+
 constexpr std::optional<Load::Kind> load_kind_from_name(std::string_view name) {
   for (std::size_t k = 0; k < kLoadKindNames.size(); ++k)
     if (kLoadKindNames[k] == name) return static_cast<Load::Kind>(k);

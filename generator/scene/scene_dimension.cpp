@@ -5,22 +5,6 @@
 #include "common/error.hpp"
 
 namespace stvkc {
-namespace {
-
-const char* value_key(Load::Kind kind) {
-  switch (kind) {
-    case Load::Kind::Gravity:
-      return "acceleration";
-    case Load::Kind::Traction:
-      return "traction";
-    case Load::Kind::Point:
-      return "force";
-  }
-  return "value";
-}
-
-}  // namespace
-
 void check_scene_dimension(const Scene& scene, const Mesh& mesh) {
   const std::string file = scene.file.filename().string();
   const std::string mesh_name = mesh.source.empty() ? std::string("the mesh") : mesh.source;
@@ -29,7 +13,7 @@ void check_scene_dimension(const Scene& scene, const Mesh& mesh) {
     const Load& load = scene.loads[i];
     if (load.value.size() != dim)
       fail("{}:{}: loads[{}].{} has {} components, but {} is {}D; give {}", file, load.value_line,
-           i, value_key(load.kind), load.value.size(), mesh_name, dim,
+           i, load_value_key(load.kind), load.value.size(), mesh_name, dim,
            dim == 2 ? "[x, y]" : "[x, y, z]");
   }
   if (dim == 3) {

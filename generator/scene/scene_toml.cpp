@@ -505,21 +505,18 @@ Load Reader::read_load(const toml::table& t, const std::string& path) const {
                   fmt::join(kLoadKindNames.begin() + 1, kLoadKindNames.end(), "\", \"")));
   Load load;
   load.kind = *load_kind_from_name(kind.value);  // choice() admitted only the table's names
-  std::string_view value_key;
+  const std::string_view value_key = load_value_key(load.kind);
   switch (load.kind) {
     case Load::Kind::Gravity:
-      check_keys(t, path, {"kind", "acceleration", "start", "end"}, "a gravity load takes");
-      value_key = "acceleration";
+      check_keys(t, path, {"kind", value_key, "start", "end"}, "a gravity load takes");
       break;
     case Load::Kind::Traction:
-      check_keys(t, path, {"kind", "traction", "box", "vertices", "group", "start", "end"},
+      check_keys(t, path, {"kind", value_key, "box", "vertices", "group", "start", "end"},
                  "a traction load takes");
-      value_key = "traction";
       break;
     case Load::Kind::Point:
-      check_keys(t, path, {"kind", "force", "box", "vertices", "group", "start", "end"},
+      check_keys(t, path, {"kind", value_key, "box", "vertices", "group", "start", "end"},
                  "a point load takes");
-      value_key = "force";
       break;
   }
   auto value = require(vector(t, path, value_key), t, path, value_key,
