@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "fem_test_util.hpp"
 #include "report/report_plots.hpp"
 #include "test_temp_path.hpp"
 
@@ -160,6 +161,83 @@ TEST(ReportPlots, OutputsAreStagedAndScriptsRelocatable) {
   EXPECT_EQ(std::system(cmd.c_str()), 0);
   EXPECT_GT(fs::file_size(moved / "tracked_vertex.png"), 100u);
   fs::remove_all(moved);
+}
+
+}  // namespace
+
+namespace {
+
+// Scripts and data of one folder, by name: what a rerun must reproduce byte for byte.
+std::vector<std::pair<std::string, std::string>> scripts_and_data(const fs::path& dir) {
+  std::vector<std::pair<std::string, std::string>> files;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir))
+    if (e.path().extension() == ".gp" || e.path().extension() == ".dat")
+      files.emplace_back(e.path().filename().string(), read(e.path()));
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// The 2D result with a box of 6 × 2 × 2 cubes (1 × 0.2 × 0.2) of tetrahedra instead of its
+// triangle, bending down in z by up to 0.1 over three frames (not magnified: 10 % of its size).
+stvkc::ReportResult box_result() {
+  stvkc::ReportResult res = small_result("box_3d", "md");
+  const stvkc::Mesh m = stvkc::testing::box_mesh(6, 2, 2, 1.0, 0.2, 0.2, 0.0);
+  res.rest = m.vertices;
+  res.elements = m.elements;
+  res.tracked_component = 2;
+  res.frame_steps = {0, 1, 2};
+  res.frames_full.clear();
+  res.frames_reduced.clear();
+  for (int f = 0; f < 3; ++f) {
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(3 * m.num_vertices());
+    for (int v = 0; v < m.num_vertices(); ++v)
+      u[3 * v + 2] = -0.05 * f * m.vertices(0, v) * m.vertices(0, v);
+    res.frames_full.push_back(u);
+    res.frames_reduced.push_back(0.9 * u);
+  }
+  return res;
+}
+
+// The data blocks (polygons) of the 3D animation's frames file: two blank lines end each.
+size_t polygons(const std::string& frames) {
+  size_t count = 0;
+  for (size_t at = 0; (at = frames.find("\n\n\n", at)) != std::string::npos; at += 3) ++count;
+  return count;
+}
+
+// In 3D the animation draws the boundary surface: every frame's panel holds one polygon per
+// boundary triangle (two per face of a cube on the box's sides), no more (no interior face) and
+// no less; the scripts name their files relatively and a rerun writes the same bytes.
+TEST(ReportPlots, ThreeDimensionalAnimationDrawsTheBoundarySurface) {
+  const stvkc::ReportResult res = box_result();
+  const size_t triangles = 2 * 2 * (6 * 2 + 2 * 2 + 2 * 6);  // 56
+  const fs::path dir = test_temp_path("stvkc_plots_3d");
+  const fs::path again = test_temp_path("stvkc_plots_3d_again");
+  fs::remove_all(dir);
+  fs::remove_all(again);
+  const std::vector<fs::path> written = stvkc::write_plots(res, dir);
+  ASSERT_EQ(written.size(), 6u);
+  for (const fs::path& p : written) EXPECT_GT(fs::file_size(p), 100u) << p;
+  EXPECT_EQ(polygons(read(dir / "animation_frames.dat")), 2 * 3 * triangles);
+  // Panel i of the animation is the blocks i·T … i·T + T − 1, the panels in order.
+  std::istringstream script(read(dir / "animation.gp"));
+  size_t panel = 0;
+  for (std::string line; std::getline(script, line);) {
+    if (line.rfind("splot ", 0) != 0) continue;
+    const std::string range = line.substr(line.find(" index ") + 7);
+    EXPECT_EQ(range.substr(0, range.find(' ')),
+              std::to_string(panel * triangles) + ":" + std::to_string((panel + 1) * triangles - 1))
+        << line;
+    ++panel;
+  }
+  EXPECT_EQ(panel, 2 * 3u);
+  for (const auto& [name, text] : scripts_and_data(dir))
+    EXPECT_EQ(text.find(dir.string()), std::string::npos) << name << " names its folder";
+  EXPECT_NE(read(dir / "tracked_vertex.svg").find("(z-displacement)"), std::string::npos);
+  stvkc::write_plots(res, again);
+  EXPECT_EQ(scripts_and_data(dir), scripts_and_data(again));
+  fs::remove_all(dir);
+  fs::remove_all(again);
 }
 
 }  // namespace

@@ -11,7 +11,8 @@
 #include <map>
 
 #include "common/error.hpp"
-#include "common/subprocess.hpp"
+#include "report/animation.hpp"
+#include "report/gnuplot.hpp"
 #include "report/report_bases.hpp"
 
 namespace stvkc {
@@ -19,25 +20,6 @@ namespace stvkc {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string quoted(const std::string& text);
-
-// Runs a script in its own folder: the scripts name their data and pictures relatively, so the
-// whole set still works after it is moved out of the staging folder (and holds no absolute path).
-void gnuplot(const fs::path& script) {
-  const ProcessResult r = run_process(
-      {"gnuplot", "-e", "cd " + quoted(script.parent_path().string()), script.string()});
-  if (r.exit_code != 0) fail("gnuplot failed on {}:\n{}", script.filename().string(), r.err);
-}
-
-// `text` as a gnuplot single-quoted string (a quote is doubled), to be shown as written: every
-// title, key and label that holds a scene's name, a label or a path is followed by noenhanced,
-// so that _ ^ { } @ & are not read as markup (an underscore in a name became a subscript).
-std::string quoted(const std::string& text) {
-  std::string out = "'";
-  for (const char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out + "'";
-}
 
 struct PointLabel {
   double x, y;
@@ -61,18 +43,6 @@ std::vector<PointLabel> separated_labels(const std::vector<PointLabel>& labels, 
   return kept;
 }
 
-// The factor the animation magnifies displacements by: 1 when the largest is at least 5 % of the
-// body's size (a ParaView user would see it unscaled too), else the 1, 2 or 5 times a power of
-// ten that brings it closest below 10 % of the size, so a small deformation is visible and the
-// factor is a round number to print.
-double display_scale(double largest, double size) {
-  if (!(largest > 0) || !(size > 0) || largest >= 0.05 * size) return 1;
-  const double wanted = 0.1 * size / largest;
-  const double decade = std::pow(10.0, std::floor(std::log10(wanted)));
-  // decade <= wanted, so m = 1 always qualifies.
-  return 5 * decade <= wanted ? 5 * decade : 2 * decade <= wanted ? 2 * decade : decade;
-}
-
 std::string basis_title(const std::string& b) {
   const ReportBasis* rb = find_report_basis(b);
   return rb ? std::string(rb->title) : b;
@@ -84,11 +54,11 @@ void plot_twice(const fs::path& dir, const std::string& stem, const std::string&
   const fs::path script = dir / (stem + ".gp");
   auto out = fmt::output_file(script.string());
   out.print("set terminal svg size {} dynamic background '#ffffff'\nset output {}\n{}\n", size_svg,
-            quoted(stem + ".svg"), body);
+            gnuplot_quoted(stem + ".svg"), body);
   out.print("set terminal pngcairo size {}\nset output {}\nreplot\n", size_png,
-            quoted(stem + ".png"));
+            gnuplot_quoted(stem + ".png"));
   out.close();
-  gnuplot(script);
+  run_gnuplot(script);
 }
 
 // A folder of its own beside the outputs, removed with everything left in it unless its files
@@ -169,16 +139,17 @@ std::vector<fs::path> draw_plots(const ReportResult& res, const fs::path& dir) {
         "set label 'full space: {:.0f} µs/step' at {},graph 0.05 right offset -1,0 tc rgb "
         "'#555555'\n"
         "set xrange [:{}]\n",
-        quoted(fmt::format("stvkc report: {} — trajectory error against time per step",
-                           res.scene_name)),
+        gnuplot_quoted(fmt::format("stvkc report: {} — trajectory error against time per step",
+                                   res.scene_name)),
         4 * max_error, full_us, full_us, full_us, full_us, full_us * 2);
     body += "plot ";
     for (size_t i = 0; i < order.size(); ++i)
-      body +=
-          fmt::format("{}{} index {} using 1:2 with linespoints lw 2 pt 7 title {} noenhanced",
-                      i ? ", " : "", quoted("error_vs_time.dat"), i, quoted(basis_title(order[i])));
-    body += fmt::format("{}{} index {} using 1:2:3 with labels offset 0,1 notitle",
-                        order.empty() ? "" : ", ", quoted("error_vs_time.dat"), order.size());
+      body += fmt::format("{}{} index {} using 1:2 with linespoints lw 2 pt 7 title {} noenhanced",
+                          i ? ", " : "", gnuplot_quoted("error_vs_time.dat"), i,
+                          gnuplot_quoted(basis_title(order[i])));
+    body +=
+        fmt::format("{}{} index {} using 1:2:3 with labels offset 0,1 notitle",
+                    order.empty() ? "" : ", ", gnuplot_quoted("error_vs_time.dat"), order.size());
     plot_twice(dir, "error_vs_time", body, "900,600", "900,600");
     written.push_back(dir / "error_vs_time.svg");
     written.push_back(dir / "error_vs_time.png");
@@ -197,106 +168,20 @@ std::vector<fs::path> draw_plots(const ReportResult& res, const fs::path& dir) {
         "set title {} noenhanced\n"
         "set xlabel 'time (s)'\nset ylabel 'displacement (m)'\nset grid\nset key bottom "
         "right\nplot ",
-        quoted(fmt::format("stvkc report: {} — vertex {} ({}-displacement) over time",
-                           res.scene_name, res.tracked_vertex,
-                           res.tracked_component == 0 ? "x" : "y")));
+        gnuplot_quoted(fmt::format("stvkc report: {} — vertex {} ({}-displacement) over time",
+                                   res.scene_name, res.tracked_vertex,
+                                   std::string(1, "xyz"[res.tracked_component]))));
     for (size_t i = 0; i < res.tracked.size(); ++i)
       body += fmt::format("{}{} using 1:{} with lines lw {} title {} noenhanced", i ? ", " : "",
-                          quoted("tracked_vertex.dat"), i + 2, i == 0 ? 3 : 1.5,
-                          quoted(res.tracked[i].label));
+                          gnuplot_quoted("tracked_vertex.dat"), i + 2, i == 0 ? 3 : 1.5,
+                          gnuplot_quoted(res.tracked[i].label));
     plot_twice(dir, "tracked_vertex", body, "900,500", "900,500");
     written.push_back(dir / "tracked_vertex.svg");
     written.push_back(dir / "tracked_vertex.png");
   }
 
-  // Animation: the deformed mesh, full space left, reduced right, its edges coloured by the
-  // displacement magnitude on one colour scale for both panels.
-  if (!res.frames_reduced.empty()) {
-    const Eigen::Index nv = res.rest.cols();
-    const auto magnitude = [](const Eigen::VectorXd& u, Eigen::Index v) {
-      return std::hypot(u[2 * v], u[2 * v + 1]);
-    };
-    double size = 0, largest = 0;
-    for (int d = 0; d < 2; ++d)
-      size = std::max(size, res.rest.row(d).maxCoeff() - res.rest.row(d).minCoeff());
-    size_t largest_frame = 0;
-    for (size_t f = 0; f < res.frame_steps.size(); ++f)
-      for (const auto* u : {&res.frames_full[f], &res.frames_reduced[f]})
-        for (Eigen::Index v = 0; v < nv; ++v)
-          if (const double m = magnitude(*u, v); m > largest) {
-            largest = m;
-            largest_frame = f;
-          }
-    const double scale = display_scale(largest, size);
-    const fs::path frames = dir / "animation_frames.dat";
-    auto data = fmt::output_file(frames.string());
-    double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-    auto edges = [&](const Eigen::VectorXd& u) {
-      for (int e = 0; e < res.elements.cols(); ++e) {
-        for (int a = 0; a <= 3; ++a) {
-          const int v = res.elements(a % 3, e);
-          const double x = res.rest(0, v) + scale * u[2 * v];
-          const double y = res.rest(1, v) + scale * u[2 * v + 1];
-          data.print("{} {} {}\n", x, y, magnitude(u, v));
-          xmin = std::min(xmin, x);
-          xmax = std::max(xmax, x);
-          ymin = std::min(ymin, y);
-          ymax = std::max(ymax, y);
-        }
-        data.print("\n");
-      }
-      data.print("\n\n");
-    };
-    for (size_t f = 0; f < res.frame_steps.size(); ++f) {
-      edges(res.frames_full[f]);
-      edges(res.frames_reduced[f]);
-    }
-    data.close();
-    const double pad = 0.05 * std::max(xmax - xmin, ymax - ymin);
-    const std::string magnified =
-        scale == 1 ? std::string() : fmt::format(", displacement × {:g}", scale);
-    // The panels of frame f, for the animation and for the picture of the largest displacement.
-    const auto frame = [&](fmt::ostream& out, size_t f) {
-      out.print("set multiplot layout 1,2 title 't = {:.3f} s{}'\n", res.frame_steps[f] * res.dt,
-                magnified);
-      // One colour bar, beside the right panel: both panels share its range.
-      out.print(
-          "unset colorbox\nset title 'full space'\n"
-          "plot {} index {} using 1:2:3 with lines lc palette lw 1.5\n",
-          quoted(frames.filename().string()), 2 * f);
-      out.print(
-          "set colorbox\nset title {} noenhanced\n"
-          "plot {} index {} using 1:2:3 with lines lc palette lw 1.5\n",
-          quoted(res.reduced_label), quoted(frames.filename().string()), 2 * f + 1);
-      out.print("unset multiplot\n");
-    };
-    const auto setup = [&](fmt::ostream& out) {
-      out.print("set encoding utf8\n");  // the × of the factor, µ and — in the titles
-      out.print("set xrange [{}:{}]\nset yrange [{}:{}]\nset size ratio -1\nunset key\n",
-                xmin - pad, xmax + pad, ymin - pad, ymax + pad);
-      out.print("set palette rgbformulae 33,13,10\nset cbrange [0:{}]\nset cblabel '|u| (m)'\n",
-                largest > 0 ? largest : 1.0);
-    };
-    const fs::path script = dir / "animation.gp";
-    auto out = fmt::output_file(script.string());
-    out.print("set terminal gif animate delay 6 size 1200,440\nset output {}\n",
-              quoted("animation.gif"));
-    setup(out);
-    for (size_t f = 0; f < res.frame_steps.size(); ++f) frame(out, f);
-    out.close();
-    gnuplot(script);
-    written.push_back(dir / "animation.gif");
-
-    const fs::path still = dir / "largest_displacement.gp";
-    auto picture = fmt::output_file(still.string());
-    picture.print("set terminal pngcairo size 1200,440\nset output {}\n",
-                  quoted("largest_displacement.png"));
-    setup(picture);
-    frame(picture, largest_frame);
-    picture.close();
-    gnuplot(still);
-    written.push_back(dir / "largest_displacement.png");
-  }
+  if (!res.frames_reduced.empty())
+    for (const fs::path& p : draw_animation(res, dir)) written.push_back(p);
   return written;
 }
 

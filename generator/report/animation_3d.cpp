@@ -1,0 +1,83 @@
+// The 3D animation: the boundary surface (the faces of one tetrahedron only), lit by gnuplot's
+// pm3d lighting so the shape reads, each triangle coloured by the mean |u| of its vertices, seen
+// by one camera for all frames and both panels.
+//
+// gnuplot 5.4.4 draws `splot with polygons` in one colour per plot (no per-polygon colour
+// column), so each triangle is a pm3d surface of its own: two scans, (a, b) and (c, c), a
+// quadrangle with one doubled corner, whose 4th column pm3d maps through the palette and then
+// lights. A data block (two blank lines) per triangle keeps pm3d from joining neighbours; panel i
+// is the blocks i·T … i·T + T − 1 for T boundary triangles.
+#include <fmt/format.h>
+#include <fmt/os.h>
+
+#include <Eigen/Geometry>
+#include <stvk/surface.hpp>
+
+#include "report/animation.hpp"
+#include "report/gnuplot.hpp"
+
+namespace stvkc {
+
+namespace fs = std::filesystem;
+
+std::vector<fs::path> draw_animation_3d(const ReportResult& res, const fs::path& dir) {
+  // res.elements is column-major 4 × n: each tetrahedron's vertices are contiguous.
+  const auto surface =
+      stvk::boundary_surface<3>(res.elements.data(), static_cast<int>(res.elements.cols()));
+  const size_t triangles = static_cast<size_t>(surface.num_facets());
+  const AnimationScale s = animation_scale(res);
+  const fs::path frames = dir / "animation_frames.dat";
+  auto data = fmt::output_file(frames.string());
+  data.print(
+      "# stvkc report: the deformed boundary surface, one block per triangle (x y z |u|, the "
+      "last the triangle's mean); frame f's full-space panel, then its reduced one\n");
+  Eigen::AlignedBox3d drawn;
+  const auto faces = [&](const Eigen::VectorXd& u) {
+    for (size_t t = 0; t < triangles; ++t) {
+      const int* v = &surface.facets[3 * t];
+      double mean = 0;
+      Eigen::Vector3d x[3];
+      for (int k = 0; k < 3; ++k) {
+        x[k] = res.rest.col(v[k]) + s.scale * u.segment<3>(3 * v[k]);
+        mean += displacement_magnitude(u, 3, v[k]) / 3;
+        drawn.extend(x[k]);
+      }
+      // Six digits are far below a pixel and halve the file against round-trip decimals.
+      const auto corner = [&](const Eigen::Vector3d& p) {
+        data.print("{:.6g} {:.6g} {:.6g} {:.6g}\n", p.x(), p.y(), p.z(), mean);
+      };
+      corner(x[0]);
+      corner(x[1]);
+      data.print("\n");
+      corner(x[2]);
+      corner(x[2]);
+      data.print("\n\n");
+    }
+  };
+  for (size_t f = 0; f < res.frame_steps.size(); ++f) {
+    faces(res.frames_full[f]);
+    faces(res.frames_reduced[f]);
+  }
+  data.close();
+
+  // The camera: a three-quarter view from above and in front, turned so that the longer
+  // horizontal side of the rest box runs across the picture (gnuplot keeps z vertical); the
+  // ranges hold every frame, so the projection is the same in all of them.
+  const Eigen::Vector3d rest_extent = res.rest.rowwise().maxCoeff() - res.rest.rowwise().minCoeff();
+  const int azimuth = rest_extent.x() >= rest_extent.y() ? 30 : 120;
+  const double pad = 0.05 * drawn.sizes().maxCoeff();
+  const Eigen::Vector3d lo = drawn.min().array() - pad, hi = drawn.max().array() + pad;
+  const std::string view = fmt::format(
+      "set view 62,{}\nset view equal xyz\n"
+      "set xrange [{}:{}]\nset yrange [{}:{}]\nset zrange [{}:{}]\n"
+      "unset border\nunset tics\nunset key\n"
+      "set pm3d depthorder\nset pm3d lighting primary 0.6 specular 0.25\n",
+      azimuth, lo.x(), hi.x(), lo.y(), hi.y(), lo.z(), hi.z());
+  const std::string file = gnuplot_quoted(frames.filename().string());
+  return write_animation(res, dir, s, "1200,480", view, [&](size_t panel) {
+    return fmt::format("splot {} index {}:{} using 1:2:3:4 with pm3d\n", file, panel * triangles,
+                       (panel + 1) * triangles - 1);
+  });
+}
+
+}  // namespace stvkc

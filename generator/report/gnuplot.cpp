@@ -1,0 +1,20 @@
+#include "report/gnuplot.hpp"
+
+#include "common/error.hpp"
+#include "common/subprocess.hpp"
+
+namespace stvkc {
+
+void run_gnuplot(const std::filesystem::path& script) {
+  const ProcessResult r = run_process(
+      {"gnuplot", "-e", "cd " + gnuplot_quoted(script.parent_path().string()), script.string()});
+  if (r.exit_code != 0) fail("gnuplot failed on {}:\n{}", script.filename().string(), r.err);
+}
+
+std::string gnuplot_quoted(const std::string& text) {
+  std::string out = "'";
+  for (const char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
+}
+
+}  // namespace stvkc
