@@ -3,14 +3,19 @@
 // by one camera for all frames and both panels.
 //
 // gnuplot 5.4.4 draws `splot with polygons` in one colour per plot (no per-polygon colour
-// column), so each triangle is a pm3d surface of its own: two scans, (a, b) and (c, c), a
+// column), so each triangle is a pm3d surface of its own: two scans, (a, a) and (b, c), a
 // quadrangle with one doubled corner, whose 4th column pm3d maps through the palette and then
-// lights. A data block (two blank lines) per triangle keeps pm3d from joining neighbours; panel i
-// is the blocks i·T … i·T + T − 1 for T boundary triangles.
+// lights. The doubled corner must be the first scan's: 5.4.4 lights a quadrangle by the normal of
+// its first corner and the second scan's two, and (a, b), (c, c) left every face unlit (checked
+// on a cube). A data block (two blank lines) per triangle keeps pm3d from joining neighbours; panel
+// i is the blocks i·T … i·T + T − 1 for T boundary triangles.
 #include <fmt/format.h>
 #include <fmt/os.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <stvk/surface.hpp>
 
 #include "report/animation.hpp"
@@ -47,9 +52,9 @@ std::vector<fs::path> draw_animation_3d(const ReportResult& res, const fs::path&
         data.print("{:.6g} {:.6g} {:.6g} {:.6g}\n", p.x(), p.y(), p.z(), mean);
       };
       corner(x[0]);
-      corner(x[1]);
+      corner(x[0]);
       data.print("\n");
-      corner(x[2]);
+      corner(x[1]);
       corner(x[2]);
       data.print("\n\n");
     }
@@ -64,15 +69,26 @@ std::vector<fs::path> draw_animation_3d(const ReportResult& res, const fs::path&
   // horizontal side of the rest box runs across the picture (gnuplot keeps z vertical); the
   // ranges hold every frame, so the projection is the same in all of them.
   const Eigen::Vector3d rest_extent = res.rest.rowwise().maxCoeff() - res.rest.rowwise().minCoeff();
-  const int azimuth = rest_extent.x() >= rest_extent.y() ? 30 : 120;
+  const double elevation = 62, azimuth = rest_extent.x() >= rest_extent.y() ? 30 : 120;
   const double pad = 0.05 * drawn.sizes().maxCoeff();
   const Eigen::Vector3d lo = drawn.min().array() - pad, hi = drawn.max().array() + pad;
+  // The zoom: the body's box projected by the camera fills 90 % of a panel. With equal axes
+  // gnuplot's unit is the longer of the x and y ranges; measured at 1200 × 480 and zoom 1, it
+  // spans 210 px, a panel's plot area is 1.75 of it high, and the right panel's centre is 0.75
+  // of it from the colour bar (1.5 wide without overlapping it).
+  const Eigen::Vector3d e = (hi - lo) / std::max(hi.x() - lo.x(), hi.y() - lo.y());
+  const double rz = azimuth * std::numbers::pi / 180, rx = elevation * std::numbers::pi / 180;
+  const double wide = e.x() * std::abs(std::cos(rz)) + e.y() * std::abs(std::sin(rz));
+  const double deep = e.x() * std::abs(std::sin(rz)) + e.y() * std::abs(std::cos(rz));
+  const double high = e.z() * std::sin(rx) + deep * std::abs(std::cos(rx));
+  const double zoom = 0.9 * std::min(1.5 / wide, 1.75 / high);
   const std::string view = fmt::format(
-      "set view 62,{}\nset view equal xyz\n"
+      "set view {:g},{:g},{:.3g}\nset view equal xyz\n"
       "set xrange [{}:{}]\nset yrange [{}:{}]\nset zrange [{}:{}]\n"
-      "unset border\nunset tics\nunset key\n"
-      "set pm3d depthorder\nset pm3d lighting primary 0.6 specular 0.25\n",
-      azimuth, lo.x(), hi.x(), lo.y(), hi.y(), lo.z(), hi.z());
+      // The colour bar keeps its tics.
+      "unset border\nunset xtics\nunset ytics\nunset ztics\nunset key\n"
+      "set pm3d depthorder\nset pm3d lighting primary 0.6 specular 0.2\n",
+      elevation, azimuth, zoom, lo.x(), hi.x(), lo.y(), hi.y(), lo.z(), hi.z());
   const std::string file = gnuplot_quoted(frames.filename().string());
   return write_animation(res, dir, s, "1200,480", view, [&](size_t panel) {
     return fmt::format("splot {} index {}:{} using 1:2:3:4 with pm3d\n", file, panel * triangles,
