@@ -47,7 +47,7 @@ std::vector<fs::path> draw_animation_3d(const ReportResult& res, const fs::path&
         mean += displacement_magnitude(u, 3, v[k]) / 3;
         drawn.extend(x[k]);
       }
-      // Six digits are far below a pixel and halve the file against round-trip decimals.
+      // Six digits are far below a pixel; round-trip decimals would only make the file longer.
       const auto corner = [&](const Eigen::Vector3d& p) {
         data.print("{:.6g} {:.6g} {:.6g} {:.6g}\n", p.x(), p.y(), p.z(), mean);
       };
@@ -72,16 +72,26 @@ std::vector<fs::path> draw_animation_3d(const ReportResult& res, const fs::path&
   const double elevation = 62, azimuth = rest_extent.x() >= rest_extent.y() ? 30 : 120;
   const double pad = 0.05 * drawn.sizes().maxCoeff();
   const Eigen::Vector3d lo = drawn.min().array() - pad, hi = drawn.max().array() + pad;
-  // The zoom: the body's box projected by the camera fills 90 % of a panel. With equal axes
-  // gnuplot's unit is the longer of the x and y ranges; measured at 1200 × 480 and zoom 1, it
-  // spans 210 px, a panel's plot area is 1.75 of it high, and the right panel's centre is 0.75
-  // of it from the colour bar (1.5 wide without overlapping it).
-  const Eigen::Vector3d e = (hi - lo) / std::max(hi.x() - lo.x(), hi.y() - lo.y());
+  // The zoom: the body, projected by the camera, fills 90 % of a panel. gnuplot centres the
+  // ranges' box; with equal axes its unit is the longer of the x and y ranges. Measured at
+  // 1200 × 480 and zoom 1: the unit spans 210 px, a panel's plot area is 1.75 units high, and
+  // the right panel's centre is 0.75 units from the colour bar (1.5 wide without overlapping
+  // it). At this view +x points right and towards the viewer, and what is farther is higher.
+  const Eigen::Vector3d centre = (lo + hi) / 2;
+  const double unit = std::max(hi.x() - lo.x(), hi.y() - lo.y());
   const double rz = azimuth * std::numbers::pi / 180, rx = elevation * std::numbers::pi / 180;
-  const double wide = e.x() * std::abs(std::cos(rz)) + e.y() * std::abs(std::sin(rz));
-  const double deep = e.x() * std::abs(std::sin(rz)) + e.y() * std::abs(std::cos(rz));
-  const double high = e.z() * std::sin(rx) + deep * std::abs(std::cos(rx));
-  const double zoom = 0.9 * std::min(1.5 / wide, 1.75 / high);
+  double half_wide = 0, half_high = 0;
+  for (const int v : surface.vertices)
+    for (size_t f = 0; f < res.frame_steps.size(); ++f)
+      for (const auto* u : {&res.frames_full[f], &res.frames_reduced[f]}) {
+        const Eigen::Vector3d p =
+            (res.rest.col(v) + s.scale * u->segment<3>(3 * v) - centre) / unit;
+        const double across = p.x() * std::cos(rz) + p.y() * std::sin(rz);
+        const double away = -p.x() * std::sin(rz) + p.y() * std::cos(rz);
+        half_wide = std::max(half_wide, std::abs(across));
+        half_high = std::max(half_high, std::abs(p.z() * std::sin(rx) + away * std::cos(rx)));
+      }
+  const double zoom = 0.9 * std::min(0.75 / half_wide, 0.875 / half_high);
   const std::string view = fmt::format(
       "set view {:g},{:g},{:.3g}\nset view equal xyz\n"
       "set xrange [{}:{}]\nset yrange [{}:{}]\nset zrange [{}:{}]\n"
