@@ -231,6 +231,13 @@ TEST(ReportPlots, ThreeDimensionalAnimationDrawsTheBoundarySurface) {
     ++panel;
   }
   EXPECT_EQ(panel, 2 * 3u);
+  // One camera: the view and the ranges are set before the first frame and never again.
+  const std::string animation = read(dir / "animation.gp");
+  const std::string frames = animation.substr(animation.find("set multiplot"));
+  for (const char* camera : {"set view", "set xrange", "set yrange", "set zrange"}) {
+    EXPECT_NE(animation.find(camera), std::string::npos) << camera;
+    EXPECT_EQ(frames.find(camera), std::string::npos) << camera;
+  }
   for (const auto& [name, text] : scripts_and_data(dir))
     EXPECT_EQ(text.find(dir.string()), std::string::npos) << name << " names its folder";
   EXPECT_NE(read(dir / "tracked_vertex.svg").find("(z-displacement)"), std::string::npos);
