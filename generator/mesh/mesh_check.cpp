@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -29,6 +30,13 @@ std::string where(const Mesh& mesh, int element) {
       mesh.element_lines[element] > 0)
     return fmt::format("{}:{}", mesh.source, mesh.element_lines[element]);
   return mesh.source;
+}
+
+// " (line 12)" for another element than the one a message starts with, when its line is known.
+std::string line_note(const Mesh& mesh, int element) {
+  return where(mesh, element) == mesh.source
+             ? std::string()
+             : fmt::format(" (line {})", mesh.element_lines[element]);
 }
 
 const char* element_word(int dim) { return dim == 2 ? "triangle" : "tetrahedron"; }
@@ -150,12 +158,9 @@ void check_duplicate_elements(const Mesh& mesh) {
   for (size_t k = 1; k < sets.size(); ++k)
     if (sets[k].first == sets[k - 1].first) {
       const int first = sets[k - 1].second, second = sets[k].second;
-      const std::string first_line = where(mesh, first) == mesh.source
-                                         ? std::string()
-                                         : fmt::format(" (line {})", mesh.element_lines[first]);
       fail("{}: {} {} has the same vertices ({}) as {} {}{}; remove one of them",
            where(mesh, second), element_word(mesh.dim), second, vertex_list(mesh, second),
-           element_word(mesh.dim), first, first_line);
+           element_word(mesh.dim), first, line_note(mesh, first));
     }
 }
 
@@ -226,9 +231,10 @@ void check_duplicate_vertices(const Mesh& mesh, const std::vector<std::array<int
     min_edge = std::min(min_edge, (mesh.vertices.col(i) - mesh.vertices.col(j)).norm());
   // Cells about one edge long hold a few vertices each; the floor bounds the cell count.
   const double cell = std::max({min_edge, 1e-9 * extent, tolerance, 1e-300});
-  std::vector<bool> used(mesh.num_vertices(), false);
-  for (int e = 0; e < mesh.num_elements(); ++e)
-    for (int a = 0; a < mesh.elements.rows(); ++a) used[mesh.elements(a, e)] = true;
+  // The first element that uses each vertex (-1: unused), to give the message file lines.
+  std::vector<int> user(mesh.num_vertices(), -1);
+  for (int e = mesh.num_elements() - 1; e >= 0; --e)
+    for (int a = 0; a < mesh.elements.rows(); ++a) user[mesh.elements(a, e)] = e;
 
   using Key = std::array<long long, 3>;
   std::map<Key, std::vector<int>> cells;
@@ -239,9 +245,9 @@ void check_duplicate_vertices(const Mesh& mesh, const std::vector<std::array<int
     return key;
   };
   for (int v = 0; v < mesh.num_vertices(); ++v)
-    if (used[v]) cells[key_of(v)].push_back(v);
+    if (user[v] >= 0) cells[key_of(v)].push_back(v);
   for (int v = 0; v < mesh.num_vertices(); ++v) {
-    if (!used[v]) continue;
+    if (user[v] < 0) continue;
     const Key key = key_of(v);
     const int dz = mesh.dim == 3 ? 1 : 0;
     for (long long x = -1; x <= 1; ++x)
@@ -253,27 +259,36 @@ void check_duplicate_vertices(const Mesh& mesh, const std::vector<std::array<int
             if (u < v && (mesh.vertices.col(u) - mesh.vertices.col(v)).norm() <= tolerance)
               fail(
                   "{}: vertices {} and {} are at the same position ({}), so the mesh is split "
-                  "there; merge them (in gmsh: Coherence Mesh) and fix the mesh",
-                  mesh.source, u, v,
+                  "there: {} {} uses vertex {}, {} {}{} uses vertex {}; merge them (in gmsh: "
+                  "Coherence Mesh) and fix the mesh",
+                  where(mesh, user[v]), u, v,
                   fmt::join(mesh.vertices.col(v).data(), mesh.vertices.col(v).data() + mesh.dim,
-                            ", "));
+                            ", "),
+                  element_word(mesh.dim), user[v], v, element_word(mesh.dim), user[u],
+                  line_note(mesh, user[u]), u);
         }
   }
 }
 
+// Sorts and uniques `indices`; returns one outside [0, size), or nothing.
+std::optional<int> sort_unique_out_of_range(std::vector<int>& indices, int size) {
+  std::sort(indices.begin(), indices.end());
+  indices.erase(std::unique(indices.begin(), indices.end()), indices.end());
+  if (indices.empty()) return std::nullopt;
+  if (indices.front() < 0) return indices.front();
+  if (indices.back() >= size) return indices.back();
+  return std::nullopt;
+}
+
 // Element groups and the file's materials refer to elements by index, as groups to vertices.
 void check_element_groups(Mesh& mesh) {
-  for (auto& [name, elements] : mesh.element_groups) {
-    std::sort(elements.begin(), elements.end());
-    elements.erase(std::unique(elements.begin(), elements.end()), elements.end());
-    if (!elements.empty() && (elements.front() < 0 || elements.back() >= mesh.num_elements()))
+  for (auto& [name, elements] : mesh.element_groups)
+    if (const auto bad = sort_unique_out_of_range(elements, mesh.num_elements()))
       fail(
           "{}: element group '{}' refers to {} {}, but the mesh has {} (0 to {}); this is a bug "
           "in the mesh reader",
-          mesh.source, name, element_word(mesh.dim),
-          elements.front() < 0 ? elements.front() : elements.back(), mesh.num_elements(),
+          mesh.source, name, element_word(mesh.dim), *bad, mesh.num_elements(),
           mesh.num_elements() - 1);
-  }
   if (mesh.element_material.empty()) return;
   const int num_materials = static_cast<int>(mesh.materials.size());
   if (static_cast<int>(mesh.element_material.size()) != mesh.num_elements())
@@ -286,16 +301,12 @@ void check_element_groups(Mesh& mesh) {
 }
 
 void check_groups(Mesh& mesh) {
-  for (auto& [name, vertices] : mesh.groups) {
-    std::sort(vertices.begin(), vertices.end());
-    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
-    if (!vertices.empty() && (vertices.front() < 0 || vertices.back() >= mesh.num_vertices()))
+  for (auto& [name, vertices] : mesh.groups)
+    if (const auto bad = sort_unique_out_of_range(vertices, mesh.num_vertices()))
       fail(
           "{}: group '{}' refers to vertex {}, but the mesh has {} vertices (0 to {}); fix the "
           "mesh",
-          mesh.source, name, vertices.front() < 0 ? vertices.front() : vertices.back(),
-          mesh.num_vertices(), mesh.num_vertices() - 1);
-  }
+          mesh.source, name, *bad, mesh.num_vertices(), mesh.num_vertices() - 1);
 }
 
 }  // namespace
