@@ -55,7 +55,7 @@ AnimationScale animation_scale(const ReportResult& res) {
 }
 
 std::vector<fs::path> write_animation(const ReportResult& res, const fs::path& dir,
-                                      const AnimationScale& s, const std::string& terminal_size,
+                                      const AnimationScale& s, const std::string& terminal,
                                       const std::string& view,
                                       const std::function<std::string(size_t)>& panel) {
   const std::string magnified =
@@ -79,7 +79,7 @@ std::vector<fs::path> write_animation(const ReportResult& res, const fs::path& d
   std::vector<fs::path> written;
   const fs::path script = dir / "animation.gp";
   auto out = fmt::output_file(script.string());
-  out.print("set terminal gif animate delay 6 size {}\nset output {}\n", terminal_size,
+  out.print("set terminal gif animate delay 6 {}\nset output {}\n", terminal,
             gnuplot_quoted("animation.gif"));
   setup(out);
   for (size_t f = 0; f < res.frame_steps.size(); ++f) frame(out, f);
@@ -89,7 +89,7 @@ std::vector<fs::path> write_animation(const ReportResult& res, const fs::path& d
 
   const fs::path still = dir / "largest_displacement.gp";
   auto picture = fmt::output_file(still.string());
-  picture.print("set terminal pngcairo size {}\nset output {}\n", terminal_size,
+  picture.print("set terminal pngcairo {}\nset output {}\n", terminal,
                 gnuplot_quoted("largest_displacement.png"));
   setup(picture);
   frame(picture, s.largest_frame);

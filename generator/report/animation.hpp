@@ -34,12 +34,13 @@ struct AnimationScale {
 };
 AnimationScale animation_scale(const ReportResult& res);
 
-// Writes animation.gp and largest_displacement.gp into dir and runs them. `view` holds what a
-// dimension sets once for all frames (ranges, camera); panel(i) is the plot command of data block
-// i, where frame f's full-space panel is block 2f and its reduced one 2f + 1.
+// Writes animation.gp and largest_displacement.gp into dir and runs them. `terminal` holds the
+// options of both terminals (gif and pngcairo), `view` what a dimension sets once for all frames
+// (ranges, camera); panel(i) is the plot command of data block i, where frame f's full-space
+// panel is block 2f and its reduced one 2f + 1.
 std::vector<std::filesystem::path> write_animation(
     const ReportResult& res, const std::filesystem::path& dir, const AnimationScale& s,
-    const std::string& terminal_size, const std::string& view,
+    const std::string& terminal, const std::string& view,
     const std::function<std::string(std::size_t)>& panel);
 
 }  // namespace stvkc

@@ -42,7 +42,7 @@ std::vector<fs::path> draw_animation_2d(const ReportResult& res, const fs::path&
       fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\nset size ratio -1\nunset key\n",
                   xmin - pad, xmax + pad, ymin - pad, ymax + pad);
   const std::string file = gnuplot_quoted(frames.filename().string());
-  return write_animation(res, dir, s, "1200,440", view, [&](size_t block) {
+  return write_animation(res, dir, s, "size 1200,440", view, [&](size_t block) {
     return fmt::format("plot {} index {} using 1:2:3 with lines lc palette lw 1.5\n", file, block);
   });
 }

@@ -100,7 +100,9 @@ std::vector<fs::path> draw_animation_3d(const ReportResult& res, const fs::path&
       "set pm3d depthorder\nset pm3d lighting primary 0.6 specular 0.2\n",
       elevation, azimuth, zoom, lo.x(), hi.x(), lo.y(), hi.y(), lo.z(), hi.z());
   const std::string file = gnuplot_quoted(frames.filename().string());
-  return write_animation(res, dir, s, "1200,480", view, [&](size_t panel) {
+  // A palette GIF posterized the lit shades (a body at rest came out in two flat colours): a
+  // true-colour image is quantized per frame instead. pngcairo takes the option and ignores it.
+  return write_animation(res, dir, s, "truecolor size 1200,480", view, [&](size_t panel) {
     return fmt::format("splot {} index {}:{} using 1:2:3:4 with pm3d\n", file, panel * triangles,
                        (panel + 1) * triangles - 1);
   });
