@@ -6,12 +6,14 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "common/error.hpp"
 #include "fem/problem.hpp"
 #include "fem/stvk_fem.hpp"
 #include "scene/scene_toml.hpp"
+#include "sim/vtk_series.hpp"
 #include "test_temp_path.hpp"
 
 namespace stvkc {
@@ -160,6 +162,25 @@ TEST(Scene3d, GroupMaterialsOverrideTheirElements) {
   EXPECT_NE(unknown.find("scene.toml:5: materials: no element group 'handle'"), std::string::npos)
       << unknown;
   EXPECT_NE(unknown.find("'free_half', 'near_clamp'"), std::string::npos) << unknown;
+}
+
+// ParaView gets tetrahedra (VTK type 10) and three displacement components.
+TEST(Scene3d, VtkSeriesWritesTetrahedra) {
+  const Problem p = problem(kBeam, kRubber + kClamp);
+  const fs::path dir = test_temp_path("stvkc_vtk_3d");
+  fs::remove_all(dir);
+  VtkSeries vtk(dir, "beam", p.mesh());
+  vtk.write(0.0, Eigen::VectorXd::Constant(p.mesh().num_dofs(), 0.25));
+  vtk.finish();
+  std::ifstream in(dir / "beam_000000.vtu");
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(text.find("NumberOfPoints=\"189\" NumberOfCells=\"480\""), std::string::npos);
+  size_t tets = 0;
+  for (size_t at = text.find("\n10\n"); at != std::string::npos; at = text.find("\n10\n", at + 1))
+    ++tets;
+  EXPECT_EQ(tets, 480u);
+  EXPECT_NE(text.find("0.25 0.25 0.25"), std::string::npos);
+  fs::remove_all(dir);
 }
 
 // The 3D examples load as their comments describe.
