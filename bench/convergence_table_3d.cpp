@@ -34,8 +34,10 @@ int main(int argc, char** argv) {
     for (int n : refinements()) rows.push_back(compute(source_dir, n));
     std::vector<Column> columns;
     for (int k = 0; k < kBendingOrders; ++k) {
-      columns.push_back({fmt::format("B{} lower", k + 1), Shape::Bending, 2 * k, bending_theory(k + 1)});
-      columns.push_back({fmt::format("B{} upper", k + 1), Shape::Bending, 2 * k + 1, bending_theory(k + 1)});
+      columns.push_back(
+          {fmt::format("B{} lower", k + 1), Shape::Bending, 2 * k, bending_theory(k + 1)});
+      columns.push_back(
+          {fmt::format("B{} upper", k + 1), Shape::Bending, 2 * k + 1, bending_theory(k + 1)});
     }
     columns.push_back({"T1", Shape::Torsion, 0, torsion_theory(1)});
     columns.push_back({"A1", Shape::Axial, 0, axial_theory(1)});
@@ -77,9 +79,10 @@ int main(int argc, char** argv) {
       }
     }
     fmt::print("\n");
-    fmt::print("\nBending directions (degrees from y towards z) of the lower and upper mode of each "
-               "pair; the section is square, so theory has no preferred direction:\n\n"
-               "| cells across |");
+    fmt::print(
+        "\nBending directions (degrees from y towards z) of the lower and upper mode of each "
+        "pair; the section is square, so theory has no preferred direction:\n\n"
+        "| cells across |");
     for (int k = 0; k < kBendingOrders; ++k) fmt::print(" B{} lower | B{} upper |", k + 1, k + 1);
     fmt::print("\n| ---: |");
     for (int k = 0; k < 2 * kBendingOrders; ++k) fmt::print(" ---: |");
@@ -110,7 +113,8 @@ int main(int argc, char** argv) {
         else
           fmt::print(" — |");
       }
-      fmt::print(" {:.2f} |\n", (rows[k].tip - rows[k + 1].tip) / (rows[k + 1].tip - rows[k + 2].tip));
+      fmt::print(" {:.2f} |\n",
+                 (rows[k].tip - rows[k + 1].tip) / (rows[k + 1].tip - rows[k + 2].tip));
     }
 
     const double eb = tip_euler_bernoulli(), timo = tip_timoshenko();

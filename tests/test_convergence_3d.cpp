@@ -64,7 +64,8 @@ TEST(Convergence3d, BendingPairsSplitAlongTheDiagonals) {
       const Mode *lower = nth(r, Shape::Bending, 2 * k), *upper = nth(r, Shape::Bending, 2 * k + 1);
       ASSERT_TRUE(lower && upper) << "n = " << r.n << ", B" << k + 1;
       EXPECT_NEAR(lower->angle_deg, 52.7, 2.5) << "n = " << r.n << ", B" << k + 1;
-      EXPECT_NEAR(upper->angle_deg - lower->angle_deg, 90.0, 0.5) << "n = " << r.n << ", B" << k + 1;
+      EXPECT_NEAR(upper->angle_deg - lower->angle_deg, 90.0, 0.5)
+          << "n = " << r.n << ", B" << k + 1;
     }
 }
 

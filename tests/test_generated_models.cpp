@@ -185,9 +185,9 @@ TEST(GeneratedModels, TetrahedralModelMatchesReferenceAndEmbedsItsSurface) {
   // triangles a square.
   EXPECT_EQ(Model::kNumSurfaceTriangles, 2 * (4 * 30 * 3 + 2 * 3 * 3));
   const auto surface = stvk::boundary_surface<3>(Model::tetrahedra(), Model::kNumTetrahedra);
-  EXPECT_EQ(surface.facets, std::vector<int>(Model::surface_triangles(),
-                                             Model::surface_triangles() +
-                                                 3 * Model::kNumSurfaceTriangles));
+  EXPECT_EQ(surface.facets,
+            std::vector<int>(Model::surface_triangles(),
+                             Model::surface_triangles() + 3 * Model::kNumSurfaceTriangles));
   // Every surface triangle faces out of the box [0, 1] × [0, 0.1]²: its normal points away from
   // the box's centre line through the triangle's centroid.
   const double* X = Model::rest_positions();

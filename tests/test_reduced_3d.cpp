@@ -152,9 +152,9 @@ TEST(Basis3d, ModalDerivativesAreTheSecondOrderStaticResponse) {
       const Eigen::VectorXd load = K0 * (a * modes.vectors.col(i) + b * modes.vectors.col(j));
       return fem.dofs().restrict(solve_static(fem, fem.dofs().expand(load), so).u);
     };
-    const Eigen::VectorXd fd = i == j ? Eigen::VectorXd((u(h, 0) + u(-h, 0)) / (h * h))
-                                      : Eigen::VectorXd((u(h, h) - u(h, -h) - u(-h, h) + u(-h, -h)) /
-                                                        (4 * h * h));
+    const Eigen::VectorXd fd =
+        i == j ? Eigen::VectorXd((u(h, 0) + u(-h, 0)) / (h * h))
+               : Eigen::VectorXd((u(h, h) - u(h, -h) - u(-h, h) + u(-h, -h)) / (4 * h * h));
     const double e = testing::relative_error(fd, Phi.col(pair_index(i, j)));
     // The stencil's truncation, O(h²): measured 8.3e-8 (0, 0), 2.7e-7 (0, 1), 1.5e-6 (1, 2).
     EXPECT_LT(e, 1e-5) << i << "," << j << ": " << e;

@@ -53,10 +53,11 @@ double total(const Eigen::VectorXd& f, int component, int dim) {
 }
 
 TEST(Scene3d, GravityAndTractionCarryTheirTotals) {
-  const Problem p = problem(kBeam, kRubber + kClamp +
-                                       "[[loads]]\nkind = \"gravity\"\nacceleration = [0, 0, -9.81]\n"
-                                       "[[loads]]\nkind = \"traction\"\ngroup = \"tip\"\n"
-                                       "traction = [0, 3000.0, -2000.0]\n");
+  const Problem p =
+      problem(kBeam, kRubber + kClamp +
+                         "[[loads]]\nkind = \"gravity\"\nacceleration = [0, 0, -9.81]\n"
+                         "[[loads]]\nkind = \"traction\"\ngroup = \"tip\"\n"
+                         "traction = [0, 3000.0, -2000.0]\n");
   ASSERT_EQ(p.fem->dim(), 3);
   EXPECT_EQ(p.mesh().num_elements(), 480);
   // 21 × 3 × 3 vertices, the 9 at x = 0 clamped.
@@ -84,9 +85,9 @@ TEST(Scene3d, ABoxWithZBoundsSelectsAFace) {
 }
 
 TEST(Scene3d, TractionNeedsAWholeBoundaryTriangle) {
-  const std::string e =
-      error_of(kBeam, kRubber + kClamp +
-                          "[[loads]]\nkind = \"traction\"\nvertices = [0, 1]\ntraction = [0, 0, 1]\n");
+  const std::string e = error_of(
+      kBeam, kRubber + kClamp +
+                 "[[loads]]\nkind = \"traction\"\nvertices = [0, 1]\ntraction = [0, 0, 1]\n");
   EXPECT_NE(e.find("no boundary triangle with all its vertices in it"), std::string::npos) << e;
   EXPECT_NE(e.find("scene.toml:"), std::string::npos) << e;
 }
@@ -120,9 +121,9 @@ TEST(Scene3d, AMeshWithoutMaterialsNeedsTheScenes) {
 }
 
 TEST(Scene3d, VegMaterialsAndBouClampApply) {
-  const Problem p = problem(kBar, "[[constraints]]\nfile = \"" +
-                                      (kSource / "examples/two_material_bar/bar.bou").generic_string() +
-                                      "\"\n");
+  const Problem p =
+      problem(kBar, "[[constraints]]\nfile = \"" +
+                        (kSource / "examples/two_material_bar/bar.bou").generic_string() + "\"\n");
   const auto& fem = dynamic_cast<const StvkFem<3>&>(*p.fem);
   ASSERT_EQ(fem.num_materials(), 2);
   // The 9 vertices at x = 0 clamped.
@@ -157,8 +158,9 @@ TEST(Scene3d, GroupMaterialsOverrideTheirElements) {
     EXPECT_EQ(fem.material(e).youngs_modulus, x < 0.2 ? 2e7 : 5e5) << "element " << e;
   }
   const std::string unknown =
-      error_of(kBar, "[[materials]]\ngroup = \"handle\"\nyoungs_modulus = 1\npoisson_ratio = 0.2\n"
-                     "density = 1\n[[constraints]]\nbox = { x_max = 0.0 }\n");
+      error_of(kBar,
+               "[[materials]]\ngroup = \"handle\"\nyoungs_modulus = 1\npoisson_ratio = 0.2\n"
+               "density = 1\n[[constraints]]\nbox = { x_max = 0.0 }\n");
   EXPECT_NE(unknown.find("scene.toml:5: materials: no element group 'handle'"), std::string::npos)
       << unknown;
   EXPECT_NE(unknown.find("'free_half', 'near_clamp'"), std::string::npos) << unknown;
@@ -189,9 +191,9 @@ TEST(Scene3d, ExampleScenesLoad) {
     const char* scene;
     int elements, free_dofs, materials;
   };
-  for (const Example& e : {Example{"cantilever_3d", 1620, 3 * (31 * 16 - 16), 1},
-                           Example{"gummy_bear", 0, 0, 1},
-                           Example{"two_material_bar", 480, 3 * (21 * 9 - 9), 2}}) {
+  for (const Example& e :
+       {Example{"cantilever_3d", 1620, 3 * (31 * 16 - 16), 1}, Example{"gummy_bear", 0, 0, 1},
+        Example{"two_material_bar", 480, 3 * (21 * 9 - 9), 2}}) {
     const Problem p = make_problem(read_scene(kSource / "examples" / e.scene / "scene.toml"));
     EXPECT_EQ(p.fem->dim(), 3) << e.scene;
     if (e.elements > 0) {

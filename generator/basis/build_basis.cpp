@@ -81,8 +81,7 @@ Basis build_basis(const Problem& p, const BasisOptions& options) {
     for (const std::string& n : lv.notes) fmt::print(stderr, "stvkc: warning: {}\n", n);
     if (spec.modal_derivatives) {
       const Eigen::MatrixXd D =
-          weighted_load_derivatives(fem, K0, modes.vectors, modes.eigenvalues, lv.vectors,
-                                    K0_ldlt);
+          weighted_load_derivatives(fem, K0, modes.vectors, modes.eigenvalues, lv.vectors, K0_ldlt);
       Eigen::MatrixXd candidates(X.rows(), X.cols() + D.cols());
       candidates << X, D;
       b.U = basis_with_load_vectors(lv.vectors, candidates, M, spec.size, what);

@@ -2,10 +2,9 @@
 
 #include <fmt/format.h>
 
-#include <stvk/surface.hpp>
-
 #include <algorithm>
 #include <initializer_list>
+#include <stvk/surface.hpp>
 
 #include "common/error.hpp"
 #include "common/warning.hpp"
@@ -90,8 +89,8 @@ std::vector<NodalLoad> assemble(const StvkFem<Dim>& fem, const Scene& scene) {
         n.force = gravity_force<Dim>(fem, load.value);
         break;
       case Load::Kind::Traction:
-        n.force = traction_force<Dim>(fem, select_vertices(fem.mesh(), load.where, context), load.value,
-                                 context);
+        n.force = traction_force<Dim>(fem, select_vertices(fem.mesh(), load.where, context),
+                                      load.value, context);
         break;
       case Load::Kind::Point: {
         n.force = Eigen::VectorXd::Zero(fem.mesh().num_dofs());

@@ -8,8 +8,7 @@
 namespace stvkc {
 
 // U: all DOFs × r.
-Eigen::VectorXd projected_force(const Fem& fem, const Eigen::MatrixXd& U,
-                                const Eigen::VectorXd& q);
+Eigen::VectorXd projected_force(const Fem& fem, const Eigen::MatrixXd& U, const Eigen::VectorXd& q);
 Eigen::MatrixXd projected_stiffness(const Fem& fem, const Eigen::MatrixXd& U,
                                     const Eigen::VectorXd& q);
 double projected_energy(const Fem& fem, const Eigen::MatrixXd& U, const Eigen::VectorXd& q);

@@ -19,13 +19,15 @@ void check_scene_dimension(const Scene& scene, const Mesh& mesh) {
   if (dim == 3) {
     const Material& m = scene.material;
     if (m.plane_line > 0)
-      fail("{}:{}: material.plane is for 2D meshes, but {} is 3D (tetrahedra have no plane "
-           "stress or strain); remove it",
-           file, m.plane_line, mesh_name);
+      fail(
+          "{}:{}: material.plane is for 2D meshes, but {} is 3D (tetrahedra have no plane "
+          "stress or strain); remove it",
+          file, m.plane_line, mesh_name);
     if (m.thickness_line > 0)
-      fail("{}:{}: material.thickness is for 2D meshes, but {} is 3D (a tetrahedron's volume is "
-           "its own); remove it",
-           file, m.thickness_line, mesh_name);
+      fail(
+          "{}:{}: material.thickness is for 2D meshes, but {} is 3D (a tetrahedron's volume is "
+          "its own); remove it",
+          file, m.thickness_line, mesh_name);
   }
 }
 

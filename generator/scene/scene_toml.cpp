@@ -430,9 +430,10 @@ Box Reader::read_box(const toml::table& t, const std::string& path) const {
     any = any || lo || hi;
   }
   if (!any) {
-    fail_at(line_of(t),
-            "{}: an empty box; give at least one of x_min, x_max, y_min, y_max (z_min, z_max in 3D)",
-            path);
+    fail_at(
+        line_of(t),
+        "{}: an empty box; give at least one of x_min, x_max, y_min, y_max (z_min, z_max in 3D)",
+        path);
   }
   return box;
 }
@@ -456,8 +457,8 @@ std::vector<int> Reader::read_vertex_list(const toml::node& node, const std::str
 VertexSelector Reader::read_selector(const toml::table& t, const std::string& path,
                                      const std::filesystem::path& scene_path) const {
   const bool files = !scene_path.empty();
-  const Keys keys = files ? Keys{"box", "vertices", "group", "file"}
-                          : Keys{"box", "vertices", "group"};
+  const Keys keys =
+      files ? Keys{"box", "vertices", "group", "file"} : Keys{"box", "vertices", "group"};
   const std::string one_of = fmt::format("{}", fmt::join(keys, ", "));
   std::vector<std::pair<int, std::string_view>> given;  // (line, key)
   for (std::string_view key : keys) {

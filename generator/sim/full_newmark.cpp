@@ -40,9 +40,8 @@ void check_finite(const Eigen::VectorXd& u, int step, double t) {
 
 }  // namespace
 
-FullSimStats simulate_full(const Fem& fem, const std::vector<NodalLoad>& loads,
-                           const Scene& scene, const StepCallback& on_step,
-                           const FullSimOptions& options) {
+FullSimStats simulate_full(const Fem& fem, const std::vector<NodalLoad>& loads, const Scene& scene,
+                           const StepCallback& on_step, const FullSimOptions& options) {
   const Integrator& in = scene.integrator;
   const double alpha = scene.damping.mass, betaK = scene.damping.stiffness;
   const DofMap& dofs = fem.dofs();

@@ -27,8 +27,7 @@ struct FullSimOptions {
   bool progress = true;  // a line on stderr about once a second
 };
 
-FullSimStats simulate_full(const Fem& fem, const std::vector<NodalLoad>& loads,
-                           const Scene& scene, const StepCallback& on_step,
-                           const FullSimOptions& options = {});
+FullSimStats simulate_full(const Fem& fem, const std::vector<NodalLoad>& loads, const Scene& scene,
+                           const StepCallback& on_step, const FullSimOptions& options = {});
 
 }  // namespace stvkc

@@ -42,8 +42,7 @@ bool newton(const Fem& fem, const Eigen::VectorXd& target, Eigen::VectorXd& u,
 
 }  // namespace
 
-StaticResult solve_static(const Fem& fem, const Eigen::VectorXd& f_all,
-                          const StaticOptions& o) {
+StaticResult solve_static(const Fem& fem, const Eigen::VectorXd& f_all, const StaticOptions& o) {
   const DofMap& dofs = fem.dofs();
   const Eigen::VectorXd f = dofs.restrict(f_all);
   StaticResult res;

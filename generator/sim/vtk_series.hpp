@@ -1,7 +1,7 @@
 #pragma once
 // A ParaView time series: one ASCII .vtu per frame (rest positions, triangles or tetrahedra,
-// displacement as a point field) and a .pvd index that lists them with their times. Frames wait as temporaries
-// beside their names until finish(): a failing run leaves an earlier series untouched.
+// displacement as a point field) and a .pvd index that lists them with their times. Frames wait as
+// temporaries beside their names until finish(): a failing run leaves an earlier series untouched.
 #include <Eigen/Core>
 #include <filesystem>
 #include <string>
