@@ -126,8 +126,8 @@ TEST(ModelFile, TruncationEqualsADirectPrecompute) {
     EXPECT_LT(testing::relative_error(cut.C3, direct.C3), 1e-12);
     EXPECT_LT(testing::relative_error(cut.C4, direct.C4), 1e-12);
     EXPECT_LT(testing::relative_error(cut.loads[0].force, direct.loads[0].force), 1e-12);
-    const Eigen::VectorXd q =
-        testing::sized_q(cut.U, Mesh{2, cut.rest_positions, cut.elements, {}, "", {}}, 0.3, 3);
+    const Mesh mesh{2, cut.rest_positions, cut.elements, {}, {}, {}, {}, "", {}};
+    const Eigen::VectorXd q = testing::sized_q(cut.U, mesh, 0.3, 3);
     EXPECT_LT(testing::relative_error(reference_stiffness(cut, q), reference_stiffness(direct, q)),
               1e-12);
   }

@@ -11,6 +11,7 @@
 // against; an app includes cantilever.hpp, which adds the stepper.
 #include "stvk/model_contract.hpp"
 #include "stvk/settings.hpp"
+#include "stvk/table_layout.hpp"
 
 namespace stvk::models::cantilever {
 
@@ -46,6 +47,13 @@ struct Model {
   static void stiffness(const Scalar* q, Scalar* K);
   static void internal_force_and_stiffness(const Scalar* q, Scalar* f, Scalar* K,
                                            Scalar* energy = nullptr);
+  // The same for `count` instances in one pass over the tables (stvk::BatchStepper): instance n
+  // has q[n], f[n], K[n], energy[n] (energy may be null) and scratch[n], and gets the bits of a
+  // single call.
+  using BatchScratch = stvk::PairTerms<Scalar, r>;
+  static void internal_force_and_stiffness_batch(int count, const Scalar* const* q,
+                                                 Scalar* const* f, Scalar* const* K,
+                                                 Scalar* energy, BatchScratch* scratch);
   // W = qᵀ (½ K0 + M3 + M4) q.
   static Scalar energy(const Scalar* q);
 

@@ -2934,6 +2934,12 @@ void Model::internal_force_and_stiffness(const Scalar* q, Scalar* f, Scalar* K, 
   Kernel::internal_force_and_stiffness(kTables, q, f, K, energy);
 }
 
+void Model::internal_force_and_stiffness_batch(int count, const Scalar* const* q,
+                                               Scalar* const* f, Scalar* const* K, Scalar* energy,
+                                               BatchScratch* scratch) {
+  Kernel::internal_force_and_stiffness_batch(kTables, count, q, f, K, energy, scratch);
+}
+
 Scalar Model::energy(const Scalar* q) { return Kernel::energy(kTables, q); }
 
 }  // namespace stvk::models::lbracket

@@ -12,8 +12,15 @@
 // stvk::Packs, so a result depends on the Pack width the translation unit is compiled for (32 or
 // 64 bytes), and on nothing else. No Eigen: the .cpp that instantiates this may be compiled with
 // other vector options than the rest of a program (STVKC_KERNEL_OPTIONS).
+//
+// The batch functions evaluate `count` instances at once (stvk::BatchStepper): the instance loop
+// sits inside each block of coefficient rows (a cache-resident piece of C3 or C4), so the tables
+// stream from memory once for all instances, and each instance's arithmetic is the single
+// evaluation's, operation for operation: the same template with a count of one is the single
+// evaluation, so an instance gets exactly the bits a single call gives it.
 #include <algorithm>
 #include <cstring>
+#include <type_traits>
 
 #include "stvk/pack.hpp"
 #include "stvk/table_layout.hpp"
@@ -32,6 +39,7 @@ struct TableKernel {
   static constexpr int kPairsPadded = Sizes::kPairsPadded;
   static constexpr long kC4Size = Sizes::c4_size(Layout);
   using Pack = stvk::Pack<Scalar>;
+  using Terms = PairTerms<Scalar, R>;
   static constexpr int kPack = kPackSize<Scalar>;
   // The C4 rows p of one group p / kBlock have one length, and the triangle pass takes them four
   // at a time; a line holds whole Packs.
@@ -39,43 +47,54 @@ struct TableKernel {
 
   // f = (K0 + 3 M3 + 4 M4) q; also W(q) when energy is not null.
   static void internal_force(const Tables<Scalar>& t, const Scalar* q, Scalar* f, Scalar* energy) {
-    PairTerms p;
-    pair_terms(t, q, p);
+    Terms p;
+    pair_terms(t, One{}, &q, &p);
     force_from(t, q, p, f);
     if (energy) *energy = energy_from(t, p);
   }
 
   // K = K0 + 6 M3 + 12 M4, r × r row-major.
   static void stiffness(const Tables<Scalar>& t, const Scalar* q, Scalar* K) {
-    PairTerms p;
-    pair_terms(t, q, p);
+    Terms p;
+    pair_terms(t, One{}, &q, &p);
     stiffness_from(t, p, K);
   }
 
   // Both at one evaluation of the pair terms: what a Newton iteration needs.
   static void internal_force_and_stiffness(const Tables<Scalar>& t, const Scalar* q, Scalar* f,
                                            Scalar* K, Scalar* energy) {
-    PairTerms p;
-    pair_terms(t, q, p);
+    Terms p;
+    pair_terms(t, One{}, &q, &p);
     force_from(t, q, p, f);
     stiffness_from(t, p, K);
     if (energy) *energy = energy_from(t, p);
   }
 
+  // internal_force_and_stiffness for `count` instances at once: q[n], f[n], K[n] and energy[n]
+  // (energy may be null) are instance n's, scratch holds count Terms. Instance n gets the bits of
+  // internal_force_and_stiffness(t, q[n], ...).
+  static void internal_force_and_stiffness_batch(const Tables<Scalar>& t, int count,
+                                                 const Scalar* const* q, Scalar* const* f,
+                                                 Scalar* const* K, Scalar* energy,
+                                                 Terms* scratch) {
+    pair_terms(t, count, q, scratch);
+    for (int n = 0; n < count; ++n) {
+      force_from(t, q[n], scratch[n], f[n]);
+      stiffness_from(t, scratch[n], K[n]);
+      if (energy) energy[n] = energy_from(t, scratch[n]);
+    }
+  }
+
   // W = qᵀ (½ K0 + M3 + M4) q.
   static Scalar energy(const Tables<Scalar>& t, const Scalar* q) {
-    PairTerms p;
-    pair_terms(t, q, p);
+    Terms p;
+    pair_terms(t, One{}, &q, &p);
     return energy_from(t, p);
   }
 
  private:
-  // Per pair: z_p, and the upper triangles of M3 and M4; zero in the padding.
-  struct PairTerms {
-    alignas(64) Scalar z[kPairsPadded];
-    alignas(64) Scalar m3[kPairsPadded];
-    alignas(64) Scalar m4[kPairsPadded];
-  };
+  // The instance count of a single evaluation, known at compile time so that its loops vanish.
+  using One = std::integral_constant<int, 1>;
 
   // out = Σ_k w_k table[k] over N rows of kPairsPadded numbers, Packs vectors of the sum at a time
   // in registers. Eight chains of FMAs keep both FMA units busy through each one's latency: with
@@ -107,20 +126,29 @@ struct TableKernel {
 
   // Eight Packs at a time, and the last 8 to 15 together: with 32-byte Packs the count is even (a
   // line is two Packs), and 14 of them with the broadcast still fit AVX2's 16 vector registers.
-  template <int N>
-  static void row_sums(const Scalar* table, const Scalar* w, Scalar* out) {
+  // Instance n sums with weights w(n) into out(n); a column of eight Packs of all N rows is
+  // read once for all instances.
+  template <int N, class Count, class Weights, class Out>
+  static void row_sums(const Scalar* table, Count count, Weights w, Out out) {
     constexpr int kPacks = kPairsPadded / kPack;
     constexpr int kHead = kPacks < 16 ? 0 : (kPacks / 8 - 1) * 8;
-    for (int p0 = 0; p0 < kHead * kPack; p0 += 8 * kPack) row_sums_packs<N, 8>(table, w, p0, out);
-    row_sums_packs<N, kPacks - kHead>(table, w, kHead * kPack, out);
+    for (int p0 = 0; p0 < kHead * kPack; p0 += 8 * kPack) {
+      for (int n = 0; n < count; ++n) row_sums_packs<N, 8>(table, w(n), p0, out(n));
+    }
+    for (int n = 0; n < count; ++n)
+      row_sums_packs<N, kPacks - kHead>(table, w(n), kHead * kPack, out(n));
   }
 
   // M4 = C4(·,·,q,q) from the packed triangle in one pass, four rows of one length at a time: each
   // row gives its lower-triangle dot product to m4[p] and, as an axpy shared by the four, its
   // upper-triangle transpose to m4[0..p] (hence the halved diagonal).
-  // m4 is zeroed here and accumulated in place (kPairsPadded numbers, 64-byte aligned).
-  static void triangle_pass(const Scalar* c4, const Scalar* z, Scalar* m4) {
-    for (int s = 0; s < kPairsPadded; ++s) m4[s] = 0;
+  // m4 is zeroed here and accumulated in place (kPairsPadded numbers, 64-byte aligned). Each group
+  // of rows (at most 4 kPairsPadded numbers) serves every instance before the next is read.
+  template <class Count>
+  static void triangle_pass(const Scalar* c4, Count count, Terms* terms) {
+    for (int n = 0; n < count; ++n) {
+      for (int s = 0; s < kPairsPadded; ++s) terms[n].m4[s] = 0;
+    }
     const Scalar* row = c4;
     // Constant bounds: with the remainder loop starting where the first one stopped, g++ 12 could
     // not tell how far it runs and warned (-Waggressive-loop-optimizations).
@@ -131,66 +159,82 @@ struct TableKernel {
       const Scalar* r1 = r0 + length;
       const Scalar* r2 = r1 + length;
       const Scalar* r3 = r2 + length;
-      const Scalar z0 = z[p], z1 = z[p + 1], z2 = z[p + 2], z3 = z[p + 3];
-      Pack d0 = {}, d1 = {}, d2 = {}, d3 = {};
-      for (int s = 0; s < length; s += kPack) {
-        Pack zs, m, c0, c1, c2, c3;
-        std::memcpy(&zs, z + s, sizeof zs);
-        std::memcpy(&m, m4 + s, sizeof m);
-        std::memcpy(&c0, r0 + s, sizeof c0);
-        std::memcpy(&c1, r1 + s, sizeof c1);
-        std::memcpy(&c2, r2 + s, sizeof c2);
-        std::memcpy(&c3, r3 + s, sizeof c3);
-        d0 += c0 * zs;
-        d1 += c1 * zs;
-        d2 += c2 * zs;
-        d3 += c3 * zs;
-        m += c0 * z0;
-        m += c1 * z1;
-        m += c2 * z2;
-        m += c3 * z3;
-        std::memcpy(m4 + s, &m, sizeof m);
+      for (int n = 0; n < count; ++n) {
+        const Scalar* z = terms[n].z;
+        Scalar* m4 = terms[n].m4;
+        const Scalar z0 = z[p], z1 = z[p + 1], z2 = z[p + 2], z3 = z[p + 3];
+        Pack d0 = {}, d1 = {}, d2 = {}, d3 = {};
+        for (int s = 0; s < length; s += kPack) {
+          Pack zs, m, c0, c1, c2, c3;
+          std::memcpy(&zs, z + s, sizeof zs);
+          std::memcpy(&m, m4 + s, sizeof m);
+          std::memcpy(&c0, r0 + s, sizeof c0);
+          std::memcpy(&c1, r1 + s, sizeof c1);
+          std::memcpy(&c2, r2 + s, sizeof c2);
+          std::memcpy(&c3, r3 + s, sizeof c3);
+          d0 += c0 * zs;
+          d1 += c1 * zs;
+          d2 += c2 * zs;
+          d3 += c3 * zs;
+          m += c0 * z0;
+          m += c1 * z1;
+          m += c2 * z2;
+          m += c3 * z3;
+          std::memcpy(m4 + s, &m, sizeof m);
+        }
+        m4[p] += lane_sum<Scalar>(d0);
+        m4[p + 1] += lane_sum<Scalar>(d1);
+        m4[p + 2] += lane_sum<Scalar>(d2);
+        m4[p + 3] += lane_sum<Scalar>(d3);
       }
-      m4[p] += lane_sum<Scalar>(d0);
-      m4[p + 1] += lane_sum<Scalar>(d1);
-      m4[p + 2] += lane_sum<Scalar>(d2);
-      m4[p + 3] += lane_sum<Scalar>(d3);
       row += 4 * length;
     }
     for (int p = kGrouped; p < kPairs; ++p) {
       const int length = (p / kBlock + 1) * kBlock;
-      const Scalar zp = z[p];
-      Pack d = {};
-      for (int s = 0; s < length; s += kPack) {
-        Pack zs, m, c;
-        std::memcpy(&zs, z + s, sizeof zs);
-        std::memcpy(&m, m4 + s, sizeof m);
-        std::memcpy(&c, row + s, sizeof c);
-        d += c * zs;
-        m += c * zp;
-        std::memcpy(m4 + s, &m, sizeof m);
+      for (int n = 0; n < count; ++n) {
+        const Scalar* z = terms[n].z;
+        Scalar* m4 = terms[n].m4;
+        const Scalar zp = z[p];
+        Pack d = {};
+        for (int s = 0; s < length; s += kPack) {
+          Pack zs, m, c;
+          std::memcpy(&zs, z + s, sizeof zs);
+          std::memcpy(&m, m4 + s, sizeof m);
+          std::memcpy(&c, row + s, sizeof c);
+          d += c * zs;
+          m += c * zp;
+          std::memcpy(m4 + s, &m, sizeof m);
+        }
+        m4[p] += lane_sum<Scalar>(d);
       }
-      m4[p] += lane_sum<Scalar>(d);
       row += length;
     }
   }
 
-  static void pair_terms(const Tables<Scalar>& t, const Scalar* q, PairTerms& p) {
-    for (int l = 0, s = 0; l < R; ++l) {
-      for (int k = 0; k < l; ++k, ++s) p.z[s] = Scalar(2) * q[k] * q[l];
-      p.z[s++] = q[l] * q[l];
+  template <class Count>
+  static void pair_terms(const Tables<Scalar>& t, Count count, const Scalar* const* qs,
+                         Terms* terms) {
+    for (int n = 0; n < count; ++n) {
+      const Scalar* q = qs[n];
+      Scalar* z = terms[n].z;
+      for (int l = 0, s = 0; l < R; ++l) {
+        for (int k = 0; k < l; ++k, ++s) z[s] = Scalar(2) * q[k] * q[l];
+        z[s++] = q[l] * q[l];
+      }
+      for (int s = kPairs; s < kPairsPadded; ++s) z[s] = 0;
     }
-    for (int s = kPairs; s < kPairsPadded; ++s) p.z[s] = 0;
-    row_sums<R>(t.c3t, q, p.m3);
+    row_sums<R>(
+        t.c3t, count, [&](int n) { return qs[n]; }, [&](int n) { return terms[n].m3; });
     if constexpr (Layout == C4Layout::full) {
-      row_sums<kPairs>(t.c4, p.z, p.m4);
+      row_sums<kPairs>(
+          t.c4, count, [&](int n) { return terms[n].z; }, [&](int n) { return terms[n].m4; });
     } else {
-      triangle_pass(t.c4, p.z, p.m4);
+      triangle_pass(t.c4, count, terms);
     }
   }
 
   // G = K0 + 3 M3 + 4 M4 over the pairs, then f = G q with G symmetric.
-  static void force_from(const Tables<Scalar>& t, const Scalar* q, const PairTerms& p, Scalar* f) {
+  static void force_from(const Tables<Scalar>& t, const Scalar* q, const Terms& p, Scalar* f) {
     for (int i = 0; i < R; ++i) f[i] = 0;
     for (int j = 0, s = 0; j < R; ++j) {
       Scalar fj = 0;
@@ -205,7 +249,7 @@ struct TableKernel {
     }
   }
 
-  static void stiffness_from(const Tables<Scalar>& t, const PairTerms& p, Scalar* K) {
+  static void stiffness_from(const Tables<Scalar>& t, const Terms& p, Scalar* K) {
     for (int j = 0, s = 0; j < R; ++j) {
       for (int i = 0; i <= j; ++i, ++s) {
         K[i * R + j] = K[j * R + i] = t.k0_pairs[s] + Scalar(6) * p.m3[s] + Scalar(12) * p.m4[s];
@@ -215,7 +259,7 @@ struct TableKernel {
 
   // The quadratic form over the pairs, summed over Packs (z is zero in the padding) and then
   // across the lanes: a chain of P dependent additions would be the longest path of a small call.
-  static Scalar energy_from(const Tables<Scalar>& t, const PairTerms& p) {
+  static Scalar energy_from(const Tables<Scalar>& t, const Terms& p) {
     Pack w = {};
     for (int s = 0; s < kPairsPadded; s += kPack) {
       Pack z, k0, m3, m4;

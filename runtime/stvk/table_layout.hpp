@@ -36,6 +36,17 @@ struct TableLayout {
   }
 };
 
+// A model's pair terms at one q, over the P pairs: z_p, and the upper triangles of M3 and M4; zero
+// in the padding. stvk::TableKernel keeps one on the stack per evaluation; a batch evaluation
+// (stvk/batch_stepper.hpp) is given one per instance by its caller, which is why it lives here.
+template <class Scalar, int R>
+struct PairTerms {
+  static constexpr int kPadded = TableLayout<Scalar, R>::kPairsPadded;
+  alignas(64) Scalar z[kPadded];
+  alignas(64) Scalar m3[kPadded];
+  alignas(64) Scalar m4[kPadded];
+};
+
 // The coefficient tables of one model, in the layout above; they live in the model's .cpp.
 template <class Scalar>
 struct Tables {
