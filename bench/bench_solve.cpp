@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <cstdlib>
 #include <string>
+#include <utility>
 
 #include "stvk/dense_solve.hpp"
 
@@ -76,11 +77,10 @@ void register_size() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  register_size<5>();
-  register_size<10>();
-  register_size<15>();
-  register_size<20>();
-  register_size<24>();
+  // Every size around the LDLᵀ threshold, so that a step from one r to the next shows.
+  [&]<int... I>(std::integer_sequence<int, I...>) {
+    (register_size<I + 4>(), ...);
+  }(std::make_integer_sequence<int, 21>{});
   register_size<30>();
   register_size<40>();
   register_size<60>();

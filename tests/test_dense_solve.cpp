@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "stvk/dense_solve.hpp"
 
@@ -49,6 +50,53 @@ TEST(DenseSpdSolve, SmallSizesMatchEigenLlt) {
     expect_matches_llt<20>(seed, 0.1);
     expect_matches_llt<24>(seed, 1.0);  // Eigen's LLT
   }
+}
+
+// Every size of the written-out LDLᵀ against Eigen's pivoted LDLᵀ on a well-conditioned matrix
+// (condition below 2 |B|_F² / r + 1, a few tens): both are backward stable, so they agree to a
+// few hundred roundings; measured below 1e-14, and 1e-12 leaves room for the compiler's choices.
+template <int R>
+void expect_matches_eigen_ldlt() {
+  using Vector = Eigen::Matrix<double, R, 1>;
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    const auto A = spd_matrix<R>(seed, double(R));
+    const Vector b = Vector::Random();
+    const Vector expect = A.ldlt().solve(b);
+    stvk::detail::SmallLdlt<double, R> ldlt;
+    ASSERT_TRUE(ldlt.factor(A));
+    Vector x = b;
+    ldlt.solve_in_place(x.data());
+    EXPECT_LE((x - expect).norm(), 1e-12 * expect.norm()) << "R = " << R << ", seed " << seed;
+  }
+}
+
+TEST(DenseSpdSolve, EverySmallSizeMatchesEigenLdlt) {
+  [&]<int... I>(std::integer_sequence<int, I...>) {
+    (expect_matches_eigen_ldlt<I + 1>(), ...);
+  }(std::make_integer_sequence<int, stvk::detail::kSmallLdltMaxSize>{});
+}
+
+// A matrix that is not positive definite, at every size and wherever its bad pivot is: refused,
+// and b left as it was.
+template <int R>
+void expect_refused_when_indefinite() {
+  using Matrix = Eigen::Matrix<double, R, R>;
+  using Vector = Eigen::Matrix<double, R, 1>;
+  for (int bad = 0; bad < R; ++bad) {
+    Matrix A = spd_matrix<R>(5, 1.0);
+    A(bad, bad) = -1.0;
+    stvk::DenseSpdSolve<double, R> solver;
+    const Vector b = Vector::Ones();
+    Vector x = b;
+    EXPECT_FALSE(solver.solve_if_spd(A, x)) << "R = " << R << ", pivot " << bad;
+    EXPECT_EQ(x, b);
+  }
+}
+
+TEST(DenseSpdSolve, EverySmallSizeRefusesAnIndefiniteMatrix) {
+  [&]<int... I>(std::integer_sequence<int, I...>) {
+    (expect_refused_when_indefinite<I + 1>(), ...);
+  }(std::make_integer_sequence<int, stvk::detail::kSmallLdltMaxSize>{});
 }
 
 template <int R>
