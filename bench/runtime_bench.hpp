@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <string>
 
+#include "stvk/batch_stepper.hpp"
 #include "stvk/newmark.hpp"
 #include "stvk/status.hpp"
 
@@ -46,6 +47,44 @@ Eigen::Matrix<typename Model::Scalar, Model::r, 1> realistic_q() {
     f.setOnes();
   }
   return S(3) * K0.ldlt().solve(f);
+}
+
+// stvk::BatchStepper<Model, N>/step: one step of N instances, each with its own user force (a
+// multiple of the scene's load, so that the instances move apart); `per_instance` is the time of
+// the step divided by N, the figure to set beside one stepper's `step`.
+template <class Model, int N>
+void register_batch(const ModelInfo& info) {
+  using S = typename Model::Scalar;
+  constexpr int R = Model::r;
+  const std::string name = info.name + "/batch_step/N=" + std::to_string(N);
+  benchmark::RegisterBenchmark(name.c_str(), [info](benchmark::State& st) {
+    stvk::BatchStepper<Model, N> batch;
+    Eigen::Matrix<S, R, 1> load = Eigen::Matrix<S, R, 1>::Ones();
+    if constexpr (requires(S t, S * out) { Model::external_force(t, out); })
+      Model::external_force(S(0), load.data());
+    for (int i = 0; i < N; ++i) {
+      const Eigen::Matrix<S, R, 1> fq = S(0.1) * S(i % 7 - 3) * load;
+      batch.set_user_force(i, fq.data());
+    }
+    long diverged = 0;
+    for (auto _ : st) {
+      batch.step();
+      for (int i = 0; i < N; ++i) {
+        if (batch.status(i) == stvk::Status::diverged) {
+          ++diverged;
+          batch[i].reset();
+        }
+      }
+      benchmark::DoNotOptimize(batch[0].q());
+    }
+    // FLOP/s and bytes are those of one step; here a step is N of them, so only the time is given.
+    st.SetLabel(info.form + " f" + std::to_string(8 * info.scalar_bytes) + " r=" +
+                std::to_string(info.r) + " N=" + std::to_string(N));
+    st.counters["diverged"] = static_cast<double>(diverged);
+    st.counters["per_instance"] = benchmark::Counter(
+        static_cast<double>(st.iterations()) * N, benchmark::Counter::kIsRate |
+                                                      benchmark::Counter::kInvert);
+  })->Unit(benchmark::kMicrosecond);
 }
 
 template <class Model>
@@ -131,6 +170,13 @@ void register_model(const ModelInfo& info) {
     add_generated_counters(st, info, Op::step);
     st.counters["diverged"] = static_cast<double>(diverged);
   })->Unit(benchmark::kMicrosecond);
+
+  if constexpr (stvk::HasBatchEvaluation<Model>) {
+    register_batch<Model, 1>(info);
+    register_batch<Model, 4>(info);
+    register_batch<Model, 16>(info);
+    register_batch<Model, 64>(info);
+  }
 }
 
 }  // namespace stvkc::bench
