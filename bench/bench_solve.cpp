@@ -12,7 +12,6 @@
 #include <Eigen/Core>
 #include <cstdlib>
 #include <string>
-#include <utility>
 
 #include "stvk/dense_solve.hpp"
 
@@ -78,9 +77,7 @@ void register_size() {
 
 int main(int argc, char** argv) {
   // Every size around the LDLᵀ threshold, so that a step from one r to the next shows.
-  [&]<int... I>(std::integer_sequence<int, I...>) {
-    (register_size<I + 4>(), ...);
-  }(std::make_integer_sequence<int, 21>{});
+  stvk::detail::unrolled<4, 25>([](auto r) { register_size<decltype(r)::value>(); });
   register_size<30>();
   register_size<40>();
   register_size<60>();

@@ -5,7 +5,6 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <limits>
-#include <utility>
 
 #include "stvk/dense_solve.hpp"
 
@@ -52,9 +51,10 @@ TEST(DenseSpdSolve, SmallSizesMatchEigenLlt) {
   }
 }
 
-// Every size of the written-out LDLᵀ against Eigen's pivoted LDLᵀ on a well-conditioned matrix
-// (condition below 2 |B|_F² / r + 1, a few tens): both are backward stable, so they agree to a
-// few hundred roundings; measured below 1e-14, and 1e-12 leaves room for the compiler's choices.
+// Every size of the written-out LDLᵀ from 2 (g++ 12 warns, -Warray-bounds, inside Eigen's LDLT
+// of a 1 × 1 matrix; r = 1 is compared with LLT above) against Eigen's pivoted LDLᵀ, on B Bᵀ + r I:
+// its condition is below |B|_F² / r + 1, about r / 3 + 1 (at most 8 here), and both solves are
+// backward stable, so they agree to that times a few hundred roundings, far inside 1e-12.
 template <int R>
 void expect_matches_eigen_ldlt() {
   using Vector = Eigen::Matrix<double, R, 1>;
@@ -70,10 +70,11 @@ void expect_matches_eigen_ldlt() {
   }
 }
 
+constexpr int kLargestSmall = stvk::detail::kSmallLdltMaxSize;
+
 TEST(DenseSpdSolve, EverySmallSizeMatchesEigenLdlt) {
-  [&]<int... I>(std::integer_sequence<int, I...>) {
-    (expect_matches_eigen_ldlt<I + 1>(), ...);
-  }(std::make_integer_sequence<int, stvk::detail::kSmallLdltMaxSize>{});
+  stvk::detail::unrolled<2, kLargestSmall + 1>(
+      [](auto r) { expect_matches_eigen_ldlt<decltype(r)::value>(); });
 }
 
 // A matrix that is not positive definite, at every size and wherever its bad pivot is: refused,
@@ -94,9 +95,8 @@ void expect_refused_when_indefinite() {
 }
 
 TEST(DenseSpdSolve, EverySmallSizeRefusesAnIndefiniteMatrix) {
-  [&]<int... I>(std::integer_sequence<int, I...>) {
-    (expect_refused_when_indefinite<I + 1>(), ...);
-  }(std::make_integer_sequence<int, stvk::detail::kSmallLdltMaxSize>{});
+  stvk::detail::unrolled<1, kLargestSmall + 1>(
+      [](auto r) { expect_refused_when_indefinite<decltype(r)::value>(); });
 }
 
 template <int R>
