@@ -73,14 +73,17 @@ void register_size() {
   benchmark::RegisterBenchmark(("llt_f64/r=" + std::to_string(R)).c_str(), eigen_llt<double, R>);
 }
 
+template <int... R>
+void for_sizes() {
+  (register_size<R>(), ...);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Every size around the LDLᵀ threshold, so that a step from one r to the next shows.
-  stvk::detail::unrolled<4, 25>([](auto r) { register_size<decltype(r)::value>(); });
-  register_size<30>();
-  register_size<40>();
-  register_size<60>();
+  // r = 13 to 16 one by one, where an earlier LDLᵀ had a step from one r to the next. Not every
+  // r: each size's written-out LDLᵀ costs this file seconds and memory to compile.
+  for_sizes<5, 10, 13, 14, 15, 16, 20, 24, 30, 40, 60>();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
