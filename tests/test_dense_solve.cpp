@@ -51,6 +51,54 @@ TEST(DenseSpdSolve, SmallSizesMatchEigenLlt) {
   }
 }
 
+// Every size of the written-out LDLᵀ from 2 (g++ 12 warns, -Warray-bounds, inside Eigen's LDLT
+// of a 1 × 1 matrix; r = 1 is compared with LLT above) against Eigen's pivoted LDLᵀ, on B Bᵀ + r I:
+// its condition is below |B|_F² / r + 1, about r / 3 + 1 (at most 8 here), and both solves are
+// backward stable, so they agree to that times a few hundred roundings, far inside 1e-12.
+template <int R>
+void expect_matches_eigen_ldlt() {
+  using Vector = Eigen::Matrix<double, R, 1>;
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    const auto A = spd_matrix<R>(seed, double(R));
+    const Vector b = Vector::Random();
+    const Vector expect = A.ldlt().solve(b);
+    stvk::detail::SmallLdlt<double, R> ldlt;
+    ASSERT_TRUE(ldlt.factor(A));
+    Vector x = b;
+    ldlt.solve_in_place(x.data());
+    EXPECT_LE((x - expect).norm(), 1e-12 * expect.norm()) << "R = " << R << ", seed " << seed;
+  }
+}
+
+constexpr int kLargestSmall = stvk::detail::kSmallLdltMaxSize;
+
+TEST(DenseSpdSolve, EverySmallSizeMatchesEigenLdlt) {
+  stvk::detail::unrolled<2, kLargestSmall + 1>(
+      [](auto r) { expect_matches_eigen_ldlt<decltype(r)::value>(); });
+}
+
+// A matrix that is not positive definite, at every size and wherever its bad pivot is: refused,
+// and b left as it was.
+template <int R>
+void expect_refused_when_indefinite() {
+  using Matrix = Eigen::Matrix<double, R, R>;
+  using Vector = Eigen::Matrix<double, R, 1>;
+  for (int bad = 0; bad < R; ++bad) {
+    Matrix A = spd_matrix<R>(5, 1.0);
+    A(bad, bad) = -1.0;
+    stvk::DenseSpdSolve<double, R> solver;
+    const Vector b = Vector::Ones();
+    Vector x = b;
+    EXPECT_FALSE(solver.solve_if_spd(A, x)) << "R = " << R << ", pivot " << bad;
+    EXPECT_EQ(x, b);
+  }
+}
+
+TEST(DenseSpdSolve, EverySmallSizeRefusesAnIndefiniteMatrix) {
+  stvk::detail::unrolled<1, kLargestSmall + 1>(
+      [](auto r) { expect_refused_when_indefinite<decltype(r)::value>(); });
+}
+
 template <int R>
 void expect_fallback_on_indefinite() {
   using Matrix = Eigen::Matrix<double, R, R>;
