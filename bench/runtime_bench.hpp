@@ -78,12 +78,12 @@ void register_batch(const ModelInfo& info) {
       benchmark::DoNotOptimize(batch[0].q());
     }
     // FLOP/s and bytes are those of one step; here a step is N of them, so only the time is given.
-    st.SetLabel(info.form + " f" + std::to_string(8 * info.scalar_bytes) + " r=" +
-                std::to_string(info.r) + " N=" + std::to_string(N));
+    st.SetLabel(info.form + " f" + std::to_string(8 * info.scalar_bytes) +
+                " r=" + std::to_string(info.r) + " N=" + std::to_string(N));
     st.counters["diverged"] = static_cast<double>(diverged);
-    st.counters["per_instance"] = benchmark::Counter(
-        static_cast<double>(st.iterations()) * N, benchmark::Counter::kIsRate |
-                                                      benchmark::Counter::kInvert);
+    st.counters["per_instance"] =
+        benchmark::Counter(static_cast<double>(st.iterations()) * N,
+                           benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   })->Unit(benchmark::kMicrosecond);
 }
 

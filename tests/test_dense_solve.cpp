@@ -5,6 +5,8 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <limits>
+#include <type_traits>
+#include <utility>
 
 #include "stvk/dense_solve.hpp"
 
@@ -72,8 +74,17 @@ void expect_matches_eigen_ldlt() {
 
 constexpr int kLargestSmall = stvk::detail::kSmallLdltMaxSize;
 
+// f(std::integral_constant<int, r>) for r = First … Last − 1.
+template <int First, int Last, typename F>
+void for_each_size(F&& f) {
+  [&]<int... I>(std::integer_sequence<int, I...>) {
+    (f(std::integral_constant<int, First + I>{}), ...);
+  }
+  (std::make_integer_sequence<int, Last - First>{});
+}
+
 TEST(DenseSpdSolve, EverySmallSizeMatchesEigenLdlt) {
-  stvk::detail::unrolled<2, kLargestSmall + 1>(
+  for_each_size<2, kLargestSmall + 1>(
       [](auto r) { expect_matches_eigen_ldlt<decltype(r)::value>(); });
 }
 
@@ -95,7 +106,7 @@ void expect_refused_when_indefinite() {
 }
 
 TEST(DenseSpdSolve, EverySmallSizeRefusesAnIndefiniteMatrix) {
-  stvk::detail::unrolled<1, kLargestSmall + 1>(
+  for_each_size<1, kLargestSmall + 1>(
       [](auto r) { expect_refused_when_indefinite<decltype(r)::value>(); });
 }
 

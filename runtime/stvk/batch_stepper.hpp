@@ -96,9 +96,8 @@ class BatchStepper {
     for (int n = 0; n < count; ++n) slots_[index_[n]].W = W_[n];
     for (int n = 0, i = 0; i < N; ++i) {
       const bool evaluated = n < count && index_[n] == i;
-      status_[i] = evaluated
-                       ? steppers_[i].finish_step(slots_[i].f, slots_[i].K, slots_[i].W)
-                       : steppers_[i].finish_step(nullptr, nullptr, Scalar(0));
+      status_[i] = evaluated ? steppers_[i].finish_step(slots_[i].f, slots_[i].K, slots_[i].W)
+                             : steppers_[i].finish_step(nullptr, nullptr, Scalar(0));
       if (evaluated) ++n;
     }
     int ok = 0;

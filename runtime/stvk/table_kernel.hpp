@@ -75,8 +75,7 @@ struct TableKernel {
   // internal_force_and_stiffness(t, q[n], ...).
   static void internal_force_and_stiffness_batch(const Tables<Scalar>& t, int count,
                                                  const Scalar* const* q, Scalar* const* f,
-                                                 Scalar* const* K, Scalar* energy,
-                                                 Terms* scratch) {
+                                                 Scalar* const* K, Scalar* energy, Terms* scratch) {
     pair_terms(t, count, q, scratch);
     for (int n = 0; n < count; ++n) {
       force_from(t, q[n], scratch[n], f[n]);
