@@ -36,7 +36,7 @@ std::vector<double> frequencies(Shape shape, int k) {
 
 double ratio(const std::vector<double>& x) { return (x[0] - x[1]) / (x[1] - x[2]); }
 
-TEST(Convergence3d, SeriesHasTheExpectedSizes) {
+void series_has_the_expected_sizes() {
   // (10n + 1)(n + 1)² vertices less the (n + 1)² clamped, three DOFs each; 60 n³ tetrahedra.
   const int dofs[] = {540, 3000, 19440}, tets[] = {480, 3840, 30720};
   ASSERT_EQ(series().size(), 3u);
@@ -48,7 +48,7 @@ TEST(Convergence3d, SeriesHasTheExpectedSizes) {
 
 // The shape accounts for at least 0.88 of every mode below 60 Hz (measured; the least clean is B4
 // on the coarsest mesh).
-TEST(Convergence3d, ModesAreCleanBendingTorsionOrAxialShapes) {
+void modes_are_clean_bending_torsion_or_axial_shapes() {
   for (const Result& r : series())
     for (const Mode& m : r.modes)
       if (m.hz < 60.0) {
@@ -56,7 +56,7 @@ TEST(Convergence3d, ModesAreCleanBendingTorsionOrAxialShapes) {
       }
 }
 
-TEST(Convergence3d, BendingPairsSplitAlongTheDiagonals) {
+void bending_pairs_split_along_the_diagonals() {
   // Every cross-section triangle has the same diagonal: the lower mode of a pair bends at
   // 51.3° to 54.2° from y towards z, the upper one at 90° more (measured).
   for (const Result& r : series())
@@ -69,7 +69,7 @@ TEST(Convergence3d, BendingPairsSplitAlongTheDiagonals) {
     }
 }
 
-TEST(Convergence3d, BendingFrequenciesFallWithRefinementAtOrderOneToTwo) {
+void bending_frequencies_fall_with_refinement_at_order_one_to_two() {
   for (Shape shape : {Shape::Bending})
     for (int k = 0; k < 2 * kBendingOrders; ++k) {
       const std::vector<double> f = frequencies(shape, k);
@@ -81,7 +81,7 @@ TEST(Convergence3d, BendingFrequenciesFallWithRefinementAtOrderOneToTwo) {
     }
 }
 
-TEST(Convergence3d, FinestFrequenciesSitWhereMeasured) {
+void finest_frequencies_sit_where_measured() {
   // n = 8 against Euler-Bernoulli, each pair's lower and upper mode: B1 +1.90 % and +5.21 %, still
   // locking-stiff; B4 −15.0 % and −12.8 %, where shear and rotary inertia lower a beam of
   // h/L = 0.1 below Euler-Bernoulli.
@@ -112,7 +112,7 @@ TEST(Convergence3d, FinestFrequenciesSitWhereMeasured) {
   }
 }
 
-TEST(Convergence3d, TipDeflectionRisesTowardsBeamTheory) {
+void tip_deflection_rises_towards_beam_theory() {
   std::vector<double> t;
   for (const Result& r : series()) t.push_back(r.tip);
   EXPECT_LT(t[0], t[1]);
@@ -122,6 +122,35 @@ TEST(Convergence3d, TipDeflectionRisesTowardsBeamTheory) {
   EXPECT_NEAR(ratio(t), 1.99, 0.02);
   EXPECT_NEAR(relative(t[2], tip_euler_bernoulli()), -0.0628, 5e-4);
   EXPECT_NEAR(relative(t[2], tip_timoshenko()), -0.0700, 5e-4);
+}
+
+// One test, so that the series (5 s, 30 s under ASan) is computed once: CTest runs every test
+// in a process of its own.
+TEST(Convergence3d, SeriesAgainstBeamTheory) {
+  {
+    SCOPED_TRACE("series_has_the_expected_sizes");
+    series_has_the_expected_sizes();
+  }
+  {
+    SCOPED_TRACE("modes_are_clean_bending_torsion_or_axial_shapes");
+    modes_are_clean_bending_torsion_or_axial_shapes();
+  }
+  {
+    SCOPED_TRACE("bending_pairs_split_along_the_diagonals");
+    bending_pairs_split_along_the_diagonals();
+  }
+  {
+    SCOPED_TRACE("bending_frequencies_fall_with_refinement_at_order_one_to_two");
+    bending_frequencies_fall_with_refinement_at_order_one_to_two();
+  }
+  {
+    SCOPED_TRACE("finest_frequencies_sit_where_measured");
+    finest_frequencies_sit_where_measured();
+  }
+  {
+    SCOPED_TRACE("tip_deflection_rises_towards_beam_theory");
+    tip_deflection_rises_towards_beam_theory();
+  }
 }
 
 }  // namespace
