@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <cmath>
 #include <string>
 
 #include "common/error.hpp"
@@ -11,19 +10,9 @@
 namespace stvkc {
 namespace {
 
-// The file's numbers pass the scene's own checks (scene_toml.cpp): a .veg is as hostile an input.
-Material from_mesh(const MeshMaterial& mm, const Mesh& mesh, const Material& defaults) {
-  const auto bad = [&](const char* what, double value, const char* range) {
-    fail("{}:{}: material '{}': {} = {} {}; fix the *MATERIAL line", mesh.source, mm.line, mm.name,
-         what, value, range);
-  };
-  if (!(std::isfinite(mm.youngs_modulus) && mm.youngs_modulus > 0))
-    bad("Young's modulus", mm.youngs_modulus, "must be finite and > 0 (Pa)");
-  if (!(mm.poisson_ratio > -1.0 && mm.poisson_ratio < 0.5))
-    bad("Poisson's ratio", mm.poisson_ratio,
-        "must be in (-1, 0.5); 0.5 is incompressible, which StVK cannot represent");
-  if (!(std::isfinite(mm.density) && mm.density > 0))
-    bad("density", mm.density, "must be finite and > 0 (kg/m^3)");
+// The .veg reader refuses a material outside StVK's range with its line, and check_mesh an
+// element_material of the wrong size or range, so this only converts.
+Material from_mesh(const MeshMaterial& mm, const Material& defaults) {
   Material m = defaults;
   m.youngs_modulus = mm.youngs_modulus;
   m.poisson_ratio = mm.poisson_ratio;
@@ -46,11 +35,8 @@ ElementMaterials element_materials(const Scene& scene, const Mesh& mesh) {
            mesh.materials.size(), mesh.materials.size() == 1 ? "" : "s", mesh.source);
   } else if (!mesh.materials.empty()) {
     for (const MeshMaterial& mm : mesh.materials)
-      out.materials.push_back(from_mesh(mm, mesh, scene.material));
+      out.materials.push_back(from_mesh(mm, scene.material));
     out.element_material = mesh.element_material;
-    if (static_cast<int>(out.element_material.size()) != ne)
-      fail("internal: {} gives {} element materials for {} elements", mesh.source,
-           out.element_material.size(), ne);
   } else {
     fail(
         "{}: missing required table [material] (add it with youngs_modulus, poisson_ratio and "

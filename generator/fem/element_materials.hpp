@@ -14,8 +14,8 @@ struct ElementMaterials {
   std::vector<int> element_material;  // one per element, indexes materials
 };
 
-// Throws Error for a scene without [material] on a mesh that defines none, an unknown group, or a
-// mesh material outside the range StVK accepts (naming the mesh file's line).
+// Throws Error for a scene without [material] on a mesh that defines none, or an unknown group.
+// The mesh is checked (check_mesh): its materials are in range and one per element.
 ElementMaterials element_materials(const Scene& scene, const Mesh& mesh);
 
 }  // namespace stvkc
