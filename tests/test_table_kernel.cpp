@@ -7,6 +7,8 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <algorithm>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -23,6 +25,52 @@ using stvkc::ReducedModel;
 const ReducedModel& cantilever() {
   static const ReducedModel m = stvkc::read_model(std::string(STVKC_SOURCE_DIR) +
                                                   "/generated/cantilever/model/cantilever.json");
+  return m;
+}
+
+// A model of r coordinates with random tables of the StVK shape (K0 positive definite, C3 and C4
+// fully symmetric) and one constant load: the generated models stop at r = 20, the kernel's
+// rows of more than four Packs start above 24.
+ReducedModel random_model(int r, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  ReducedModel m;
+  m.name = "random";
+  m.r = r;
+  const Eigen::MatrixXd a = Eigen::MatrixXd::NullaryExpr(r, r, [&] { return uniform(rng); });
+  m.K0 = a * a.transpose() + r * Eigen::MatrixXd::Identity(r, r);
+  const int P = m.num_pairs();
+  std::vector<int> first(P), second(P);
+  for (int j = 0; j < r; ++j)
+    for (int i = 0; i <= j; ++i)
+      first[stvkc::pair_index(i, j)] = i, second[stvkc::pair_index(i, j)] = j;
+  std::vector<double> cubic(static_cast<size_t>(r) * r * r),
+      quartic(static_cast<size_t>(r) * r * r * r);
+  for (double& x : cubic) x = uniform(rng);
+  for (double& x : quartic) x = uniform(rng);
+  const auto sorted = [](std::vector<int> v) {
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  const auto cubic_at = [&](int i, int j, int k) {
+    const std::vector<int> s = sorted({i, j, k});
+    return cubic[(s[0] * r + s[1]) * r + s[2]];
+  };
+  const auto quartic_at = [&](int i, int j, int k, int l) {
+    const std::vector<int> s = sorted({i, j, k, l});
+    return quartic[((s[0] * r + s[1]) * r + s[2]) * r + s[3]];
+  };
+  m.C3.resize(P, r);
+  for (int p = 0; p < P; ++p)
+    for (int k = 0; k < r; ++k) m.C3(p, k) = cubic_at(first[p], second[p], k);
+  m.C4.resize(static_cast<Eigen::Index>(P) * (P + 1) / 2);
+  for (int p = 0; p < P; ++p)
+    for (int s = 0; s <= p; ++s)
+      m.C4[stvkc::packed_index(p, s)] = quartic_at(first[p], second[p], first[s], second[s]);
+  stvkc::ReducedLoad load;
+  load.end = std::numeric_limits<double>::infinity();
+  load.force = Eigen::VectorXd::NullaryExpr(r, [&] { return uniform(rng); });
+  m.loads.push_back(load);
   return m;
 }
 
@@ -45,6 +93,19 @@ struct LaidOut {
         for (int p = 0; p < P; ++p) c4.push_back(Scalar(m.C4[stvkc::packed_index(s, p)]));
         c4.resize(c4.size() + padded - P, Scalar(0));
       }
+    } else if constexpr (Layout == stvk::C4Layout::symmetric) {
+      // The entry of the sorted quadruple a <= b <= c <= d from the pair (a, b), (c, d).
+      for (int c = 0; c < R; ++c) {
+        for (int d = c; d < R; ++d) {
+          for (int b = 0; b <= c; ++b) {
+            for (int a = 0; a <= b; ++a) {
+              const int ab = stvkc::pair_index(a, b), cd = stvkc::pair_index(c, d);
+              c4.push_back(Scalar(m.C4[stvkc::packed_index(ab, cd)]));
+            }
+            c4.resize(c4.size() + Sizes::row_length(b) - (b + 1), Scalar(0));
+          }
+        }
+      }
     } else {
       for (int p = 0; p < P; ++p) {
         for (int s = 0; s <= p; ++s) {
@@ -61,9 +122,9 @@ struct LaidOut {
 struct TestUnit;
 
 template <class Scalar, int R, stvk::C4Layout Layout>
-void expect_kernel_matches_reference(double tol) {
+void expect_kernel_matches_reference(double tol, const ReducedModel& source = cantilever()) {
   using Kernel = stvk::TableKernel<Scalar, R, Layout, TestUnit>;
-  const ReducedModel m = stvkc::truncate(cantilever(), R);
+  const ReducedModel m = stvkc::truncate(source, R);
   const LaidOut<Scalar, R, Layout> laid(m);
   ASSERT_EQ(static_cast<long>(laid.c4.size()), Kernel::kC4Size);
   const stvk::Tables<Scalar> t = laid.tables();
@@ -124,6 +185,26 @@ TEST(TableKernel, PackedTriangleMatchesReference) {
   expect_kernel_matches_reference<float, 20, stvk::C4Layout::packed_triangle>(kFloatTol);
 }
 
+TEST(TableKernel, SymmetricLayoutMatchesReference) {
+  // r = 1 (one entry), 8 and 9 (the last row of a cache line and the first of the next in
+  // double), 16 and 17 (the same in float), 20; on random tables 33 (five Packs a row in double)
+  // and 40, where the packed triangle is checked too.
+  using stvk::C4Layout;
+  expect_kernel_matches_reference<double, 1, C4Layout::symmetric>(kDoubleTol);
+  expect_kernel_matches_reference<double, 8, C4Layout::symmetric>(kDoubleTol);
+  expect_kernel_matches_reference<double, 9, C4Layout::symmetric>(kDoubleTol);
+  expect_kernel_matches_reference<double, 20, C4Layout::symmetric>(kDoubleTol);
+  expect_kernel_matches_reference<float, 5, C4Layout::symmetric>(kFloatTol);
+  expect_kernel_matches_reference<float, 16, C4Layout::symmetric>(kFloatTol);
+  expect_kernel_matches_reference<float, 17, C4Layout::symmetric>(kFloatTol);
+  expect_kernel_matches_reference<float, 20, C4Layout::symmetric>(kFloatTol);
+  const ReducedModel random = random_model(40, 5);
+  expect_kernel_matches_reference<double, 33, C4Layout::symmetric>(kDoubleTol, random);
+  expect_kernel_matches_reference<double, 40, C4Layout::symmetric>(kDoubleTol, random);
+  expect_kernel_matches_reference<double, 40, C4Layout::packed_triangle>(kDoubleTol, random);
+  expect_kernel_matches_reference<float, 33, C4Layout::symmetric>(kFloatTol, random);
+}
+
 TEST(TableKernel, LayoutSizes) {
   // r = 20 in double: 210 pairs padded to 216; the packed rows are 8, 16, ..., 216 long.
   using L = stvk::TableLayout<double, 20>;
@@ -133,6 +214,21 @@ TEST(TableKernel, LayoutSizes) {
   EXPECT_EQ(L::c4_size(stvk::C4Layout::packed_triangle), expected);
   EXPECT_EQ(L::c4_size(stvk::C4Layout::full), 210L * 216);
   static_assert(stvk::TableLayout<float, 20>::kPairsPadded == 224);
+  // The symmetric layout: for each pair (c, d) the rows b <= c, b + 1 numbers padded to lines.
+  long symmetric = 0;
+  for (int c = 0; c < 20; ++c)
+    for (int d = c; d < 20; ++d)
+      for (int b = 0; b <= c; ++b) symmetric += (b / 8 + 1) * 8;
+  EXPECT_EQ(L::c4_size(stvk::C4Layout::symmetric), symmetric);
+  // T's rows (j, k) in pair order.
+  int offset = 0;
+  for (int k = 0; k < 20; ++k) {
+    for (int j = 0; j <= k; ++j) {
+      EXPECT_EQ(L::t3_offset(j, k), offset) << j << ", " << k;
+      offset += L::row_length(j);
+    }
+  }
+  EXPECT_EQ(L::kT3Size, offset);
 }
 
 }  // namespace

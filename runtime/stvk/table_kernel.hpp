@@ -23,6 +23,7 @@
 #include <type_traits>
 
 #include "stvk/pack.hpp"
+#include "stvk/symmetric_c4.hpp"
 #include "stvk/table_layout.hpp"
 
 namespace stvk {
@@ -39,7 +40,7 @@ struct TableKernel {
   static constexpr int kPairsPadded = Sizes::kPairsPadded;
   static constexpr long kC4Size = Sizes::c4_size(Layout);
   using Pack = stvk::Pack<Scalar>;
-  using Terms = PairTerms<Scalar, R>;
+  using Terms = TermsOf<Scalar, R, Layout>;
   static constexpr int kPack = kPackSize<Scalar>;
   // The C4 rows p of one group p / kBlock have one length, and the triangle pass takes them four
   // at a time; a line holds whole Packs.
@@ -47,27 +48,30 @@ struct TableKernel {
 
   // f = (K0 + 3 M3 + 4 M4) q; also W(q) when energy is not null.
   static void internal_force(const Tables<Scalar>& t, const Scalar* q, Scalar* f, Scalar* energy) {
-    Terms p;
-    pair_terms(t, One{}, &q, &p);
-    force_from(t, q, p, f);
-    if (energy) *energy = energy_from(t, p);
+    with_terms([&](Terms& p) {
+      pair_terms(t, One{}, &q, &p);
+      force_from(t, q, p, f);
+      if (energy) *energy = energy_from(t, p);
+    });
   }
 
   // K = K0 + 6 M3 + 12 M4, r × r row-major.
   static void stiffness(const Tables<Scalar>& t, const Scalar* q, Scalar* K) {
-    Terms p;
-    pair_terms(t, One{}, &q, &p);
-    stiffness_from(t, p, K);
+    with_terms([&](Terms& p) {
+      pair_terms(t, One{}, &q, &p);
+      stiffness_from(t, p, K);
+    });
   }
 
   // Both at one evaluation of the pair terms: what a Newton iteration needs.
   static void internal_force_and_stiffness(const Tables<Scalar>& t, const Scalar* q, Scalar* f,
                                            Scalar* K, Scalar* energy) {
-    Terms p;
-    pair_terms(t, One{}, &q, &p);
-    force_from(t, q, p, f);
-    stiffness_from(t, p, K);
-    if (energy) *energy = energy_from(t, p);
+    with_terms([&](Terms& p) {
+      pair_terms(t, One{}, &q, &p);
+      force_from(t, q, p, f);
+      stiffness_from(t, p, K);
+      if (energy) *energy = energy_from(t, p);
+    });
   }
 
   // internal_force_and_stiffness for `count` instances at once: q[n], f[n], K[n] and energy[n]
@@ -86,14 +90,31 @@ struct TableKernel {
 
   // W = qᵀ (½ K0 + M3 + M4) q.
   static Scalar energy(const Tables<Scalar>& t, const Scalar* q) {
-    Terms p;
-    pair_terms(t, One{}, &q, &p);
-    return energy_from(t, p);
+    Scalar w = 0;
+    with_terms([&](Terms& p) {
+      pair_terms(t, One{}, &q, &p);
+      w = energy_from(t, p);
+    });
+    return w;
   }
 
  private:
   // The instance count of a single evaluation, known at compile time so that its loops vanish.
   using One = std::integral_constant<int, 1>;
+
+  // The pair terms of a single evaluation: on the stack, or per thread for the symmetric layout,
+  // whose T is too large for a stack (a few hundred kilobytes at r = 60). The kernel calls no
+  // code of its caller's, so one evaluation at a time per thread uses it.
+  template <class F>
+  static void with_terms(F&& f) {
+    if constexpr (Layout == C4Layout::symmetric) {
+      static thread_local Terms terms;
+      f(terms);
+    } else {
+      Terms terms;
+      f(terms);
+    }
+  }
 
   // out = Σ_k w_k table[k] over N rows of kPairsPadded numbers, Packs vectors of the sum at a time
   // in registers. Eight chains of FMAs keep both FMA units busy through each one's latency: with
@@ -227,6 +248,8 @@ struct TableKernel {
     if constexpr (Layout == C4Layout::full) {
       row_sums<kPairs>(
           t.c4, count, [&](int n) { return terms[n].z; }, [&](int n) { return terms[n].m4; });
+    } else if constexpr (Layout == C4Layout::symmetric) {
+      detail::SymmetricC4<Scalar, R, Unit>::m4(t.c4, count, qs, terms);
     } else {
       triangle_pass(t.c4, count, terms);
     }
