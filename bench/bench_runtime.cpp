@@ -78,9 +78,11 @@ const int kSizes[] = {5, 10, 20, 30, 40, 60};
 
 // --- flops and bytes -----------------------------------------------------------------------------
 
-double flops(Op op, int r_int) {
+// m4_flops: M4 = C4(·,·,q,q), 2 P² for the pair tables (full or packed: the packed triangle does
+// the same multiply-adds on half the numbers).
+double flops(Op op, int r_int, double m4_flops = -1) {
   const double r = r_int, P = r * (r + 1) / 2;
-  const double pair_terms = (2 * P - r) + 2 * P * r + 2 * P * P;
+  const double pair_terms = (2 * P - r) + 2 * P * r + (m4_flops >= 0 ? m4_flops : 2 * P * P);
   const double f = 4 * P + 2 * r * r, K = 4 * P;
   switch (op) {
     case Op::force:
@@ -112,25 +114,51 @@ int k0_reads(Op op) {
 }
 
 // What a generated table-form .cpp says of its C4 table (templates/tables.j2): its size, and
-// whether it is the full (pairs × pairs) table or its packed lower triangle.
+// which layout it is: the full (pairs × pairs) table, its packed lower triangle, or the distinct
+// entries of the fully symmetric tensor.
 struct C4Layout {
   long size = 0;
-  bool full = false;
+  std::string name = "packed_triangle";
 };
 
 std::optional<C4Layout> generated_c4_layout(const std::string& source) {
   std::ifstream in(source);
   std::string line;
-  static const std::regex pattern(R"(Kernel::kC4Size == (\d+),)");
+  static const std::regex size(R"(Kernel::kC4Size == (\d+),)");
+  static const std::regex name(R"(stvk::C4Layout::(\w+),)");
   std::smatch m;
-  std::optional<C4Layout> layout;
-  bool full = false;
+  std::optional<long> n;
+  std::string layout = "packed_triangle";
   while (std::getline(in, line)) {
-    if (std::regex_search(line, m, pattern)) layout = C4Layout{std::stol(m[1]), false};
-    if (line.find("stvk::C4Layout::full,") != std::string::npos) full = true;
+    if (std::regex_search(line, m, size)) n = std::stol(m[1]);
+    if (std::regex_search(line, m, name)) layout = m[1];
   }
-  if (layout) layout->full = full;
-  return layout;
+  if (!n) return std::nullopt;
+  return C4Layout{*n, layout};
+}
+
+// The C4 layout of a model (cached per source file): what its .cpp says, else the packed
+// triangle; unrolled models have none.
+const C4Layout& c4_layout_of(const ModelInfo& info) {
+  static std::map<std::string, C4Layout> from_source;
+  auto it = from_source.find(info.source);
+  if (it == from_source.end()) {
+    std::optional<C4Layout> layout;
+    if (!info.source.empty()) layout = generated_c4_layout(info.source);
+    it = from_source.emplace(info.source, layout.value_or(C4Layout{-1})).first;
+  }
+  return it->second;
+}
+
+// The symmetric layout's M4 (stvk/symmetric_c4.hpp): four multiply-adds per stored C4 number and
+// three per number of T (both with their padding to cache lines), in place of the pair formula's
+// 2 P² flops.
+double symmetric_m4_flops(int r_int, int scalar_bytes, long c4_size) {
+  const long block = 64 / scalar_bytes;
+  long t3 = 0;
+  for (long k = 0; k < r_int; ++k)
+    for (long j = 0; j <= k; ++j) t3 += (j / block + 1) * block;
+  return 8.0 * static_cast<double>(c4_size) + 6.0 * static_cast<double>(t3);
 }
 
 // The table form's layout (runtime/stvk/table_layout.hpp): K0 and C3 rows padded to whole cache
@@ -141,27 +169,19 @@ double table_bytes(const ModelInfo& info, Op op) {
   const long padded = (P + block - 1) / block * block;
   long triangle = 0;
   for (long p = 0; p < P; ++p) triangle += (p / block + 1) * block;
+  const C4Layout& layout = c4_layout_of(info);
   long c4 = triangle;
-  static std::map<std::string, long> from_source;
-  if (!info.source.empty()) {
-    auto it = from_source.find(info.source);
-    if (it == from_source.end()) {
-      const std::optional<C4Layout> layout = generated_c4_layout(info.source);
-      const long expect = layout && layout->full ? P * padded : triangle;
-      if (!layout) {
-        fmt::print(stderr,
-                   "bench_runtime: no kC4Size in {}; assuming the packed triangle of "
-                   "stvk/table_layout.hpp ({} numbers)\n",
-                   info.source, triangle);
-      } else if (layout->size != expect) {
-        fmt::print(stderr,
-                   "bench_runtime: {} has kC4Size = {}, the layout formula {}; using the "
-                   "file's\n",
-                   info.source, layout->size, expect);
-      }
-      it = from_source.emplace(info.source, layout ? layout->size : triangle).first;
+  if (layout.size < 0) {
+    static bool said = false;
+    if (!said) {
+      fmt::print(stderr,
+                 "bench_runtime: no kC4Size in {}; assuming the packed triangle of "
+                 "stvk/table_layout.hpp ({} numbers)\n",
+                 info.source, triangle);
+      said = true;
     }
-    c4 = it->second;
+  } else {
+    c4 = layout.size;  // the file's, which the .cpp static_asserts against stvk/table_layout.hpp
   }
   const long loads = op == Op::step ? r : 0;  // kLoad0, the gravity load
   return static_cast<double>(info.scalar_bytes) *
@@ -407,7 +427,10 @@ const char* op_name(Op op) {
 
 void add_generated_counters(benchmark::State& state, const ModelInfo& info, Op op) {
   const double n_bytes = info.form == "table" ? table_bytes(info, op) : unrolled_bytes(info, op);
-  add_counters(state, flops(op, info.r), n_bytes, info.scalar_bytes,
+  const C4Layout& layout = c4_layout_of(info);
+  const double m4 =
+      layout.name == "symmetric" ? symmetric_m4_flops(info.r, info.scalar_bytes, layout.size) : -1;
+  add_counters(state, flops(op, info.r, m4), n_bytes, info.scalar_bytes,
                fmt::format("{} f{} r={}", info.form, 8 * info.scalar_bytes, info.r));
 }
 

@@ -1,7 +1,7 @@
 # stvk_add_model: a scene (or a model file) in, a library of generated C++ out.
 #
 #   stvk_add_model(<target> SCENE <scene.toml> [FORM auto|unrolled|table] [SCALAR double|float]
-#                  [SIZE <r>] [NAME <name>])
+#                  [SIZE <r>] [NAME <name>] [C4_LAYOUT auto|full|packed_triangle|symmetric])
 #   stvk_add_model(<target> MODEL <model.json> [FORM ...] [SCALAR ...] [SIZE <r>] [NAME <name>])
 #
 # At build time `stvkc precompute <scene> -o <bindir>/<target>/<name>.json` writes the model file
@@ -14,7 +14,9 @@
 # FORM, SCALAR and SIZE default to the scene's codegen.form, codegen.scalar and basis.size. NAME
 # renames the generated namespace and files (stvk::models::<name>), so that two variants of one
 # scene can live in one program. The form is resolved at configure time (the renderer's `--plan`),
-# so the set of output files is known before anything runs.
+# so the set of output files is known before anything runs. C4_LAYOUT picks the table form's C4
+# layout (default auto: the renderer's choice by r and scalar); the others are for benchmarks that
+# compare them.
 #
 # STVKC_KERNEL_OPTIONS, when set, are compile options for the emitted .cpp alone, where the table
 # kernels are: the stvkc build sets -mavx512f there on a machine that has it (its own code is built
@@ -53,11 +55,11 @@ set(STVKC_RENDER_SCRIPT "${STVKC_RENDER_SCRIPT}" CACHE INTERNAL "the stvkc rende
 set(STVKC_TEMPLATES_DIR "${STVKC_TEMPLATES_DIR}" CACHE INTERNAL "the stvkc templates folder")
 
 function(stvk_add_model target)
-  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "SCENE;MODEL;FORM;SCALAR;SIZE;NAME" "")
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "SCENE;MODEL;FORM;SCALAR;SIZE;NAME;C4_LAYOUT" "")
   set(_where "stvk_add_model(${target})")
   if(ARG_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "${_where}: unknown arguments ${ARG_UNPARSED_ARGUMENTS}; expected SCENE "
-                        "or MODEL, FORM, SCALAR, SIZE, NAME")
+                        "or MODEL, FORM, SCALAR, SIZE, NAME, C4_LAYOUT")
   endif()
   if((ARG_SCENE AND ARG_MODEL) OR (NOT ARG_SCENE AND NOT ARG_MODEL))
     message(FATAL_ERROR "${_where}: give exactly one of SCENE <scene.toml> or MODEL <model.json>")
@@ -67,6 +69,10 @@ function(stvk_add_model target)
   endif()
   if(ARG_SCALAR AND NOT ARG_SCALAR MATCHES "^(double|float)$")
     message(FATAL_ERROR "${_where}: SCALAR is '${ARG_SCALAR}', expected double or float")
+  endif()
+  if(ARG_C4_LAYOUT AND NOT ARG_C4_LAYOUT MATCHES "^(auto|full|packed_triangle|symmetric)$")
+    message(FATAL_ERROR "${_where}: C4_LAYOUT is '${ARG_C4_LAYOUT}', expected auto, full, "
+                        "packed_triangle or symmetric")
   endif()
   if(ARG_SIZE AND NOT ARG_SIZE MATCHES "^[1-9][0-9]*$")
     message(FATAL_ERROR "${_where}: SIZE is '${ARG_SIZE}', expected a whole number >= 1")
@@ -158,6 +164,9 @@ function(stvk_add_model target)
   endif()
   if(ARG_NAME)
     list(APPEND _render_args --name "${ARG_NAME}")
+  endif()
+  if(ARG_C4_LAYOUT)
+    list(APPEND _render_args --c4-layout "${ARG_C4_LAYOUT}")
   endif()
   file(GLOB _templates CONFIGURE_DEPENDS "${STVKC_TEMPLATES_DIR}/*.j2")
   # The name lists and the scene defaults are generator/common/cxx_keywords.inc (and

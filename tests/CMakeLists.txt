@@ -62,6 +62,15 @@ stvk_add_model(stvkc_gen_cantilever6_table MODEL ${_stvkc_cantilever} SIZE 6 FOR
                NAME cantilever6_table)
 stvk_add_model(stvkc_gen_cantilever6_table_float MODEL ${_stvkc_cantilever} SIZE 6 FORM table
                SCALAR float NAME cantilever6_table_float)
+# The distinct entries of C4 (C4_LAYOUT symmetric; auto picks it from r = 38 only), in both scalars
+# and with plain loops.
+stvk_add_model(stvkc_gen_cantilever_symmetric MODEL ${_stvkc_cantilever} FORM table
+               C4_LAYOUT symmetric NAME cantilever_symmetric)
+stvk_add_model(stvkc_gen_cantilever_symmetric_float MODEL ${_stvkc_cantilever} FORM table
+               SCALAR float C4_LAYOUT symmetric NAME cantilever_symmetric_float)
+stvk_add_model(stvkc_gen_cantilever_symmetric_portable MODEL ${_stvkc_cantilever} FORM table
+               C4_LAYOUT symmetric NAME cantilever_symmetric_portable)
+target_compile_definitions(stvkc_gen_cantilever_symmetric_portable PRIVATE STVK_PORTABLE_KERNELS)
 # The table kernels written with plain loops instead of vector extensions (stvk/pack.hpp).
 stvk_add_model(stvkc_gen_cantilever_portable MODEL ${_stvkc_cantilever} FORM table
                NAME cantilever_portable)
@@ -80,7 +89,9 @@ stvk_add_model(stvkc_gen_cantilever3d6 SCENE ${PROJECT_SOURCE_DIR}/examples/cant
 set(_stvkc_gen_models stvkc_golden_models stvkc_gen_cantilever3d6 stvkc_gen_cantilever_float
     stvkc_gen_cantilever6_unrolled stvkc_gen_cantilever6_unrolled_float
     stvkc_gen_cantilever6_table stvkc_gen_cantilever6_table_float stvkc_gen_lbracket6
-    stvkc_gen_cantilever_portable stvkc_gen_cantilever_float_portable stvkc_gen_cantilever6_portable)
+    stvkc_gen_cantilever_portable stvkc_gen_cantilever_float_portable stvkc_gen_cantilever6_portable
+    stvkc_gen_cantilever_symmetric stvkc_gen_cantilever_symmetric_float
+    stvkc_gen_cantilever_symmetric_portable)
 foreach(_t IN LISTS _stvkc_gen_models)
   get_target_property(_type ${_t} TYPE)
   if(NOT _type STREQUAL "INTERFACE_LIBRARY")

@@ -16,6 +16,8 @@
 #include "cantilever6_unrolled.hpp"  // no batch evaluation: the batch evaluates one by one
 #include "cantilever_float.hpp"
 #include "cantilever_portable.hpp"
+#include "cantilever_symmetric.hpp"  // table (distinct C4 entries), double, r = 20
+#include "cantilever_symmetric_float.hpp"
 #include "lbracket/lbracket.hpp"  // golden: table, double, r = 16
 #include "stvk/batch_stepper.hpp"
 
@@ -97,6 +99,10 @@ TEST(BatchStepper, EveryInstanceGetsTheBitsOfASingleStepper) {
   EXPECT_EQ((expect_batch_equals_singles<Packed, 5>(user_forces<Packed>(5), kSteps)), 0);
   using Lbracket = stvk::models::lbracket::Model;
   EXPECT_EQ((expect_batch_equals_singles<Lbracket, 3>(user_forces<Lbracket>(3), kSteps)), 0);
+  using Symmetric = stvk::models::cantilever_symmetric::Model;
+  EXPECT_EQ((expect_batch_equals_singles<Symmetric, 4>(user_forces<Symmetric>(4), kSteps)), 0);
+  using SymmetricFloat = stvk::models::cantilever_symmetric_float::Model;
+  expect_batch_equals_singles<SymmetricFloat, 3>(user_forces<SymmetricFloat>(3), kSteps);
 }
 
 TEST(BatchStepper, FullTableFloatPortableAndUnrolledModels) {
@@ -185,6 +191,8 @@ TEST(BatchStepper, BatchEvaluationIsTheSingleCall) {
   expect_batch_evaluation_is_single<stvk::models::cantilever6_table::Model>();
   expect_batch_evaluation_is_single<stvk::models::cantilever6_table_float::Model>();
   expect_batch_evaluation_is_single<stvk::models::lbracket::Model>();
+  expect_batch_evaluation_is_single<stvk::models::cantilever_symmetric::Model>();
+  expect_batch_evaluation_is_single<stvk::models::cantilever_symmetric_float::Model>();
 }
 
 }  // namespace

@@ -23,6 +23,9 @@
 #include "cantilever_float.hpp"
 #include "cantilever_float_portable.hpp"
 #include "cantilever_portable.hpp"
+#include "cantilever_symmetric.hpp"
+#include "cantilever_symmetric_float.hpp"
+#include "cantilever_symmetric_portable.hpp"
 #include "lbracket/lbracket.hpp"  // golden: table, double, r = 16
 #include "lbracket6.hpp"          // precomputed from examples/lbracket/scene.toml at build time
 #include "model/model_file.hpp"
@@ -154,6 +157,23 @@ TEST(GeneratedModels, PortableTableKernelsMatchReference) {
                                                                            kFloat);
   expect_matches_reference<stvk::models::cantilever6_portable::Model>(
       stvkc::truncate(golden("cantilever"), 6), kDouble);
+}
+
+// The distinct entries of C4 (C4Layout::symmetric) against the reference, and the stepper on them
+// against the stepper on the golden's packed triangle over 1,000 steps.
+TEST(GeneratedModels, SymmetricC4MatchesReferenceAndThePackedTriangle) {
+  const ReducedModel& m = golden("cantilever");
+  expect_matches_reference<stvk::models::cantilever_symmetric::Model>(m, kDouble);
+  expect_matches_reference<stvk::models::cantilever_symmetric_float::Model>(m, kFloat);
+  expect_matches_reference<stvk::models::cantilever_symmetric_portable::Model>(m, kDouble);
+  stvk::models::cantilever_symmetric::Model::Stepper symmetric;
+  stvk::models::cantilever::Model::Stepper triangle;
+  for (int n = 0; n < 1000; ++n) {
+    ASSERT_NE(symmetric.step(), stvk::Status::diverged) << "step " << n;
+    ASSERT_NE(triangle.step(), stvk::Status::diverged) << "step " << n;
+  }
+  const Eigen::Map<const Eigen::VectorXd> qs(symmetric.q(), m.r), qt(triangle.q(), m.r);
+  EXPECT_LE(rel(qs, qt), kDouble);
 }
 
 TEST(GeneratedModels, CutModelsMatchReferenceInBothForms) {

@@ -9,21 +9,34 @@
 # Each model is precomputed from the scene at build time (seconds per model). Every
 # model gets a registration file (register_model.cpp.in) compiled into bench_runtime, so an
 # unrolled model's header is compiled in a translation unit of its own.
+# The C4 layouts side by side (forms.SYMMETRIC_C4_MIN_R): beam_r<r>_tri_<f64|f32> and
+# beam_r<r>_sym_<f64|f32>, the table form with its packed C4 triangle and with the distinct
+# entries, for r in STVKC_BENCH_LAYOUT_SIZES (20, 30, 40, 60).
 # Cache variables, so that one comparison can build a few (-DSTVKC_BENCH_TABLE_SIZES="10;30;60"
 # -DSTVKC_BENCH_UNROLLED_SIZES=).
 set(STVKC_BENCH_TABLE_SIZES 3 4 5 6 7 8 10 11 12 15 20 30 40 60 CACHE STRING
     "r of the table-form bench models")
 set(STVKC_BENCH_UNROLLED_SIZES 3 4 5 6 7 8 10 15 20 CACHE STRING
     "r of the unrolled bench models")
+set(STVKC_BENCH_LAYOUT_SIZES 20 30 40 60 CACHE STRING
+    "r of the bench models built in both C4 layouts")
 set(_scene ${PROJECT_SOURCE_DIR}/examples/bench/scene.toml)
 
 set(_register_dir ${CMAKE_CURRENT_BINARY_DIR}/register)
 set(_names)
-foreach(_form table unrolled)
+foreach(_form table unrolled tri sym)
+  set(_layout)
   if(_form STREQUAL "table")
     set(_sizes ${STVKC_BENCH_TABLE_SIZES})
-  else()
+  elseif(_form STREQUAL "unrolled")
     set(_sizes ${STVKC_BENCH_UNROLLED_SIZES})
+  else()
+    set(_sizes ${STVKC_BENCH_LAYOUT_SIZES})
+    if(_form STREQUAL "tri")
+      set(_layout C4_LAYOUT packed_triangle)
+    else()
+      set(_layout C4_LAYOUT symmetric)
+    endif()
   endif()
   foreach(_r IN LISTS _sizes)
     foreach(_scalar double float)
@@ -36,11 +49,15 @@ foreach(_form table unrolled)
       endif()
       set(NAME beam_r${_r}_${_form}_${_suffix})
       set(R ${_r})
-      set(FORM ${_form})
-      stvk_add_model(bench_model_${NAME} SCENE ${_scene} FORM ${_form} SCALAR ${_scalar}
-                     SIZE ${_r} NAME ${NAME})
+      if(_layout)
+        set(FORM table)
+      else()
+        set(FORM ${_form})
+      endif()
+      stvk_add_model(bench_model_${NAME} SCENE ${_scene} FORM ${FORM} SCALAR ${_scalar}
+                     SIZE ${_r} NAME ${NAME} ${_layout})
       get_target_property(_dir bench_model_${NAME} STVKC_MODEL_DIR)
-      if(_form STREQUAL "table")
+      if(FORM STREQUAL "table")
         set(SOURCE "${_dir}/${NAME}.cpp")
       else()
         set(SOURCE "")

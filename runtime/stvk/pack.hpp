@@ -21,6 +21,17 @@
 #define STVK_PACK_VECTOR_EXTENSION 0
 #endif
 
+// The kernels' small helpers must inline into their loops, so that the Packs they take stay in
+// registers: g++ 12 kept some out of line at -O3 and passed the sums through memory (4× slower,
+// measured on the symmetric C4 pass).
+#if defined(__GNUC__) || defined(__clang__)
+#define STVK_INLINE __attribute__((always_inline)) inline
+#define STVK_INLINE_LAMBDA __attribute__((always_inline))
+#else
+#define STVK_INLINE inline
+#define STVK_INLINE_LAMBDA
+#endif
+
 namespace stvk {
 
 // Bytes per Pack: the widest vector the translation unit may use, at most one cache line.
@@ -121,13 +132,13 @@ namespace detail {
 // Two Packs whose lanes hold segments of width w, each segment one source's partial sums, folded
 // into one Pack of segments of width w / 2 (a's, then b's), each segment's halves added.
 template <int w, class V, int... O>
-static inline V fold_segments(const V& a, const V& b, std::integer_sequence<int, O...>) {
+static STVK_INLINE V fold_segments(const V& a, const V& b, std::integer_sequence<int, O...>) {
   return __builtin_shufflevector(a, b, (O / (w / 2) * w + O % (w / 2))...) +
          __builtin_shufflevector(a, b, (O / (w / 2) * w + w / 2 + O % (w / 2))...);
 }
 
 template <class Scalar, int n, int w, class V>
-static inline void fold_level(V* v) {
+static STVK_INLINE void fold_level(V* v) {
   for (int i = 0; i < n / 2; ++i) {
     v[i] = fold_segments<w>(v[2 * i], v[2 * i + 1],
                             std::make_integer_sequence<int, kPackSize<Scalar>>{});
@@ -141,7 +152,7 @@ static inline void fold_level(V* v) {
 // order: W - 1 additions and shuffles of whole Packs for W sums, where W lane_sums take W log W.
 // v is overwritten.
 template <class Scalar>
-static inline Pack<Scalar> transposed_lane_sums(Pack<Scalar>* v) {
+static STVK_INLINE Pack<Scalar> transposed_lane_sums(Pack<Scalar>* v) {
   constexpr int kW = kPackSize<Scalar>;
 #if STVK_PACK_VECTOR_EXTENSION
   detail::fold_level<Scalar, kW, kW>(v);

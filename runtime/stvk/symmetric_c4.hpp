@@ -30,8 +30,10 @@ namespace stvk::detail {
 
 // f(integral_constant<int, I>) for I = 0..N-1, unrolled at compile time.
 template <int N, class F>
-static inline void static_for(F&& f) {
-  [&]<int... I>(std::integer_sequence<int, I...>) { (f(std::integral_constant<int, I>{}), ...); }
+static STVK_INLINE void static_for(F&& f) {
+  [&]<int... I>(std::integer_sequence<int, I...>) STVK_INLINE_LAMBDA {
+    (f(std::integral_constant<int, I>{}), ...);
+  }
   (std::make_integer_sequence<int, N>{});
 }
 
@@ -69,8 +71,8 @@ struct SymmetricC4 {
   }
 
  private:
-  static void load(Pack& p, const Scalar* from) { std::memcpy(&p, from, sizeof p); }
-  static void store(Scalar* to, const Pack& p) { std::memcpy(to, &p, sizeof p); }
+  static STVK_INLINE void load(Pack& p, const Scalar* from) { std::memcpy(&p, from, sizeof p); }
+  static STVK_INLINE void store(Scalar* to, const Pack& p) { std::memcpy(to, &p, sizeof p); }
 
   // q zero-padded, q with its lanes >= j zeroed for every j (the dot products take only the
   // smaller indices), and M4's rows zeroed (they are summed in place).
@@ -87,29 +89,43 @@ struct SymmetricC4 {
   // first (c is the smallest index that adds to it), so it needs no zeroing; the rows (b, d) and
   // (b, c) it adds to have smaller first pairs and are already written.
   template <int G, bool kDiagonal>
-  static void pair_rows(const Scalar* row, int c, int d, Terms& t) {
+  static STVK_INLINE void pair_rows(const Scalar* row, int c, int d, Terms& t) {
     Pack acc[G] = {};
     const Scalar qc = t.q[c], qd = t.q[d];
-    static_for<G>([&](auto gi) {
+    static_for<G>([&](auto gi) STVK_INLINE_LAMBDA {
       constexpr int g = gi;  // rows b = g W .. g W + W - 1 have Packs 0..g, lane b in Pack g
       constexpr int kLength = Sizes::row_length(g * W);
       const int first = g * W;
       if (first > c) return;
       const int end = first + W <= c ? first + W : c;  // the rows before b = c
-      alignas(64) Scalar dots[W * W] = {};  // W Packs: row b's dot product in Pack b - first
+      // Row b's dot product goes to dots[b - first]. Whole Packs only: zeroing the array as
+      // Scalars let g++ store halves that the full loads after could not forward from.
+      Pack dots[W];
+      if (first + W <= c) {
+        // A whole group of rows before b = c, written out, so the dot products stay in
+        // registers.
+        static_for<W>([&](auto li) STVK_INLINE_LAMBDA {
+          constexpr int l = li;
+          dots[l] =
+              row_ops<g, !kDiagonal, true>(row + l * kLength, first + l, c, d, qc, qd, t, acc);
+        });
+        row += W * kLength;
+        acc[g] += transposed_lane_sums<Scalar>(dots);
+        return;
+      }
       for (int b = first; b < end; ++b) {
-        row_ops<g, !kDiagonal, true>(row, b, c, d, qc, qd, t, acc, dots + (b - first) * W);
+        dots[b - first] = row_ops<g, !kDiagonal, true>(row, b, c, d, qc, qd, t, acc);
         row += kLength;
       }
+      int filled = end - first;
       if (c < first + W) {
         // The last row, b = c: its axpy with q_c belongs in the pair's own row (acc), and it
         // adds to T_acc only off the diagonal.
-        row_ops<g, false, !kDiagonal>(row, c, c, d, qc, qd, t, acc, dots + (c - first) * W);
+        dots[filled++] = row_ops<g, false, !kDiagonal>(row, c, c, d, qc, qd, t, acc);
         row += kLength;
       }
-      Pack v[W];
-      std::memcpy(v, dots, sizeof v);
-      acc[g] += transposed_lane_sums<Scalar>(v);
+      for (int l = filled; l < W; ++l) dots[l] = Pack{};
+      acc[g] += transposed_lane_sums<Scalar>(dots);
     });
     Scalar* out = t.t3 + Sizes::t3_offset(c, d);
     for (int v = 0; v < G; ++v) store(out + v * W, acc[v]);
@@ -117,14 +133,14 @@ struct SymmetricC4 {
 
   // One row b of the pair (c, d): Packs 0..g (the rest of a 64-byte line is zero).
   template <int g, bool kToBD, bool kToBC>
-  static void row_ops(const Scalar* row, int b, int c, int d, Scalar qc, Scalar qd, Terms& t,
-                      Pack* acc, Scalar* dot_out) {
+  static STVK_INLINE Pack row_ops(const Scalar* row, int b, int c, int d, Scalar qc, Scalar qd,
+                                  Terms& t, Pack* acc) {
     const Scalar qb = t.q[b];
     const Scalar* below = t.q_below + Sizes::row_offset(b);
     Scalar* bd = t.t3 + Sizes::t3_offset(b, d);
     Scalar* bc = t.t3 + Sizes::t3_offset(b, c);
     Pack dot = {};
-    static_for<g + 1>([&](auto vi) {
+    static_for<g + 1>([&](auto vi) STVK_INLINE_LAMBDA {
       constexpr int v = vi;
       Pack x, qv;
       load(x, row + v * W);
@@ -144,7 +160,7 @@ struct SymmetricC4 {
         store(bc + v * W, y);
       }
     });
-    store(dot_out, dot);
+    return dot;
   }
 
   // M4 from T, by the same rule one order lower: for j <= k, the T row (j, k) over i <= j adds
@@ -176,7 +192,7 @@ struct SymmetricC4 {
     Scalar diagonal = 0;
     for (int k0 = j; k0 < R; k0 += W) {
       const int k_end = k0 + W < R ? k0 + W : R;
-      alignas(64) Scalar dots[W * W] = {};
+      Pack dots[W];
       for (int k = k0; k < k_end; ++k) {
         const Scalar* row = t.t3 + Sizes::t3_offset(j, k);
         const Scalar qk = t.q[k];
@@ -194,12 +210,11 @@ struct SymmetricC4 {
             store(mk + v * W, y);
           }
         }
-        store(dots + (k - k0) * W, dot);
+        dots[k - k0] = dot;
       }
-      Pack v[W];
-      std::memcpy(v, dots, sizeof v);
+      for (int l = k_end - k0; l < W; ++l) dots[l] = Pack{};
       alignas(64) Scalar sums[W];
-      store(sums, transposed_lane_sums<Scalar>(v));
+      store(sums, transposed_lane_sums<Scalar>(dots));
       for (int k = k0; k < k_end; ++k) {
         if (k == j) {
           diagonal = sums[0];

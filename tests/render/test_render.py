@@ -282,6 +282,29 @@ class Rendering(Fixture):
         self.assertIn("kC4Packed[Kernel::kC4Size]", big_cpp)
         self.assertNotIn("kC4Full", big_cpp)
 
+    def test_symmetric_c4_layout(self):
+        # The distinct entries from forms.SYMMETRIC_C4_MIN_R on (per scalar), or on request; rows
+        # (b, c, d) over a <= b, each padded to whole cache lines, in order of c, then d, then b.
+        r = 5
+        m = model_file.load(self.make("--r", str(r), name="sym"))
+        files, ctx = cli.render(m, "table", "double", c4_layout="symmetric")
+        cpp, hpp = files["sym.cpp"], files["sym_model.hpp"]
+        rows = [(b, c, d) for c in range(r) for d in range(c, r) for b in range(c + 1)]
+        self.assertIn(f"Kernel::kC4Size == {8 * len(rows)},", cpp)
+        self.assertIn("stvk::C4Layout::symmetric,", cpp)
+        self.assertIn("kC4Symmetric[Kernel::kC4Size]", cpp)
+        self.assertIn("stvk::SymmetricTerms<Scalar, r>", hpp)
+        pair = lambda i, j: j * (j + 1) // 2 + i
+        c4 = ctx["kernel"]["c4"]
+        for (b, c, d), row in zip(rows, c4):
+            expect = [literals.literal(m.C4[forms.packed_index(pair(a, b), pair(c, d))], "double")
+                      for a in range(b + 1)]
+            self.assertEqual(row, expect + ["0.0"] * (8 - b - 1))
+        for scalar, r_min in forms.SYMMETRIC_C4_MIN_R.items():
+            self.assertEqual(forms.choose_c4_layout("auto", r_min, scalar), "symmetric")
+            self.assertEqual(forms.choose_c4_layout("auto", r_min - 1, scalar), "packed_triangle")
+        self.assertEqual(forms.choose_c4_layout("packed_triangle", 60, "double"), "packed_triangle")
+
     def test_unrolled_prunes_exact_zeros(self):
         p = self.make("--zeros")
         m = model_file.load(p)

@@ -54,10 +54,10 @@ def read_scene_defaults(path):
 SCENE_DEFAULTS = read_scene_defaults(_scene_defaults_file())
 
 
-def render(model, form="auto", scalar="double", name=None, templates_dir=None):
+def render(model, form="auto", scalar="double", name=None, templates_dir=None, c4_layout="auto"):
     """{file name: text} for one model."""
     env = emit.environment(templates_dir or default_templates_dir())
-    ctx = context.build(model, form, scalar, name or model.name)
+    ctx = context.build(model, form, scalar, name or model.name, c4_layout)
     files = {}
     for fname in forms.output_files(ctx["name"], ctx["form"], model.embed_mesh):
         files[fname] = env.get_template(context.template_of(fname, ctx["name"])).render(ctx)
@@ -226,6 +226,9 @@ def _main(argv, program):
                     help="default: the model's codegen.form")
     ap.add_argument("--scalar", choices=["double", "float"],
                     help="default: the model's codegen.scalar")
+    ap.add_argument("--c4-layout", choices=forms.C4_LAYOUTS, default="auto",
+                    help="the table form's C4 layout (default auto: by r and scalar, where each is "
+                         "measured fastest; the others are for comparing them)")
     ap.add_argument("--name", help="namespace stvk::models::NAME and file names (default: the "
                                    "model's name); lets two variants of one model share a program")
     ap.add_argument("--templates", help="the templates folder (default: beside the generator)")
@@ -262,7 +265,7 @@ def _main(argv, program):
         for warning in model.warnings:
             print(f"{program}: warning: {warning}", file=sys.stderr)
         files, ctx = render(model, args.form or model.form, args.scalar or model.scalar,
-                            args.name, args.templates)
+                            args.name, args.templates, args.c4_layout)
     except (model_file.ModelFileError, input_file.InputFileError) as e:
         print(f"{program}: error: {e}", file=sys.stderr)
         return 1

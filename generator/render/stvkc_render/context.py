@@ -33,7 +33,7 @@ def scene_label(scene):
     return scene
 
 
-def build(model, form_requested, scalar, name):
+def build(model, form_requested, scalar, name, c4_layout="auto"):
     form, form_reason = forms.choose_form(form_requested, model.r)
     lit = lambda x: literals.literal(x, scalar)
     explicit = model.beta == 0.0
@@ -104,7 +104,7 @@ def build(model, form_requested, scalar, name):
     if form == "unrolled":
         ctx["kernel"] = forms.unrolled_kernel(model, scalar)
     else:
-        ctx["kernel"] = forms.table_kernel(model, scalar)
+        ctx["kernel"] = forms.table_kernel(model, scalar, c4_layout)
     return ctx
 
 

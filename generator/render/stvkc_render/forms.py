@@ -5,7 +5,8 @@ unrolled: straight-line code with every coefficient a literal; exact zeros (in t
 table:    coefficient tables (alignas(64)) in a .cpp and loops of compile-time trip count that
           vectorize: M3 as a sum of C3 columns; M4 as a sum of the rows of the full pair table
           while it fits in L1 (r <= DENSE_C4_MAX_R), above that one pass over the packed rows
-          of its lower triangle.
+          of its lower triangle, and where that no longer fits in L2 (r >= SYMMETRIC_C4_MIN_R)
+          the distinct entries of the fully symmetric C4 (runtime/stvk/symmetric_c4.hpp).
 auto:     unrolled for r <= AUTO_UNROLLED_MAX_R, table above. It depends on r only, so a build
           system can tell the output files before the precompute has run (see `--plan`).
 
@@ -29,6 +30,13 @@ UNROLLED_TERM_WARNING = 10_000
 # into M4, only sums of rows kept in registers: faster while it fits in L1. The largest r where it
 # is, set by bench/bench_runtime's fused call on both layouts (docs/performance.md).
 DENSE_C4_MAX_R = 11
+# The distinct entries of the fully symmetric C4 (C(r+3, 4) numbers against the triangle's
+# P (P + 1) / 2) cost four multiply-adds each and a folded dot product per row; they are faster
+# than the packed triangle once that spills out of the core's 2 MB L2 (about r = 38 in double, 48
+# in float), slower below. The smallest r where they are, per scalar, set by bench/bench_runtime's
+# fused call on both layouts (docs/performance.md).
+SYMMETRIC_C4_MIN_R = {"double": 38, "float": 48}
+C4_LAYOUTS = ("auto", "full", "packed_triangle", "symmetric")
 CACHE_LINE = 64
 
 
@@ -125,7 +133,38 @@ def unrolled_kernel(model, scalar):
             "terms": terms}
 
 
-def table_kernel(model, scalar):
+def choose_c4_layout(requested, r, scalar):
+    """The C4 layout of the table form: the one requested, or by r and scalar for `auto`."""
+    if requested != "auto":
+        return requested
+    if r <= DENSE_C4_MAX_R:
+        return "full"
+    if r >= SYMMETRIC_C4_MIN_R[scalar]:
+        return "symmetric"
+    return "packed_triangle"
+
+
+def row_length(j, block):
+    """Numbers in a row over the indices 0..j of the symmetric layout: whole cache lines."""
+    return (j // block + 1) * block
+
+
+def symmetric_c4_rows(model, block, lit):
+    """The distinct C4_abcd, a <= b <= c <= d: for each pair (c, d) in order of c, then d, the
+    rows b = 0..c over a = 0..b, zero-padded to whole cache lines (stvk/table_layout.hpp). The
+    entry of a quadruple is the pair table's at (a, b), (c, d)."""
+    pair = lambda i, j: j * (j + 1) // 2 + i
+    rows = []
+    for c in range(model.r):
+        for d in range(c, model.r):
+            cd = pair(c, d)
+            for b in range(c + 1):
+                row = [lit(model.C4[packed_index(pair(a, b), cd)]) for a in range(b + 1)]
+                rows.append(row + [lit(0.0)] * (row_length(b, block) - (b + 1)))
+    return rows
+
+
+def table_kernel(model, scalar, c4_layout="auto"):
     """The coefficient tables of the table form, as C++ literals, laid out for the loops."""
     r, P = model.r, model.num_pairs
     width = 8 if scalar == "double" else 4
@@ -139,11 +178,13 @@ def table_kernel(model, scalar):
     c3t = []
     for k in range(r):
         c3t.append([lit(model.C3[p * r + k]) for p in range(P)] + [zero] * (padded - P))
-    dense = r <= DENSE_C4_MAX_R
-    if dense:
+    layout = choose_c4_layout(c4_layout, r, scalar)
+    if layout == "full":
         # C4 in full: row s (= column s, the table is symmetric), zero-padded like K0 and C3.
         c4 = [[lit(model.C4[packed_index(p, s)]) for s in range(P)] + [zero] * (padded - P)
               for p in range(P)]
+    elif layout == "symmetric":
+        c4 = symmetric_c4_rows(model, block, lit)
     else:
         # C4: row p of the packed lower triangle (s <= p), padded with zeros to whole cache lines
         # so every row starts on one, whether stvk::Pack is 32 or 64 bytes (AVX2 or AVX-512: no
@@ -156,5 +197,5 @@ def table_kernel(model, scalar):
             length = (p // block + 1) * block
             c4.append([lit(c) for c in row] + [zero] * (length - (p + 1)))
     return {"block": block, "padded": padded, "k0": k0, "c3t": c3t, "c4": c4,
-            "layout": "full" if dense else "packed_triangle",
+            "layout": layout,
             "c4_size": sum(len(row) for row in c4), "terms": P * r + P * P + P}
