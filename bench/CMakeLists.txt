@@ -6,6 +6,11 @@ foreach(src ${STVKC_BENCH_SOURCES})
   target_compile_definitions(${name} PRIVATE STVKC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 
+# The C4 layouts compared: the vectors of the generated kernels, whose layout choice it sets.
+if(TARGET bench_c4_layouts)
+  target_compile_options(bench_c4_layouts PRIVATE ${STVKC_KERNEL_OPTIONS})
+endif()
+
 # The refinement-series tables against beam theory: a plain program, not a Google Benchmark one.
 add_executable(convergence_table ${CMAKE_CURRENT_SOURCE_DIR}/convergence_table.cpp)
 target_link_libraries(convergence_table PRIVATE stvkc_core)

@@ -7,6 +7,8 @@
 //   z_p  = w q_i q_j (w = 1 if i == j else 2),
 //   m3_p = Σ_k C3_(p)k q_k  (M3 = C3(·,·,q)),   m4_p = Σ_s C4_(p)(s) z_s  (M4 = C4(·,·,q,q)),
 // and f = (K0 + 3 M3 + 4 M4) q, K = K0 + 6 M3 + 12 M4, W = Σ_p z_p (½ K0_p + m3_p + m4_p).
+// M4 comes from the full pair table (row sums), its packed triangle (one pass of dot products and
+// axpys), or the distinct entries of the fully symmetric C4 (stvk/symmetric_c4.hpp), by Layout.
 //
 // Every sum runs in one fixed order (no -ffast-math is needed or wanted): the loops go over
 // stvk::Packs, so a result depends on the Pack width the translation unit is compiled for (32 or

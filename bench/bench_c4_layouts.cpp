@@ -1,0 +1,71 @@
+// The table kernel's fused call (force and stiffness) on the packed C4 triangle and on the distinct
+// entries of the symmetric C4 (stvk::C4Layout), side by side at every r around where one overtakes
+// the other: sets forms.SYMMETRIC_C4_MIN_R. The tables are random numbers laid out as
+// stvk/table_layout.hpp says (the time does not depend on their values); compiled with the vector
+// options of the generated kernels (STVKC_KERNEL_OPTIONS). bench_runtime times the same calls on
+// the bench scene's generated models at r = 30, 40 and 60.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "stvk/table_kernel.hpp"
+
+namespace {
+
+struct BenchUnit;
+
+struct FreeDeleter {
+  void operator()(void* p) const { std::free(p); }
+};
+
+template <class Scalar, int R, stvk::C4Layout Layout>
+void BM_Fused(benchmark::State& state) {
+  using Sizes = stvk::TableLayout<Scalar, R>;
+  using Kernel = stvk::TableKernel<Scalar, R, Layout, BenchUnit>;
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  const auto table = [&](long n) {
+    const long bytes = (n * static_cast<long>(sizeof(Scalar)) + 63) / 64 * 64;
+    std::unique_ptr<Scalar[], FreeDeleter> t(static_cast<Scalar*>(std::aligned_alloc(64, bytes)));
+    for (long i = 0; i < n; ++i) t[i] = static_cast<Scalar>(uniform(rng));
+    return t;
+  };
+  const auto k0 = table(Sizes::kPairsPadded), c3t = table(Sizes::kC3Size),
+             c4 = table(Kernel::kC4Size);
+  const stvk::Tables<Scalar> t{k0.get(), c3t.get(), c4.get()};
+  std::vector<Scalar> q(R), f(R), K(R * R);
+  for (Scalar& x : q) x = static_cast<Scalar>(0.01 * uniform(rng));
+  Scalar W = 0;
+  for (auto _ : state) {
+    Kernel::internal_force_and_stiffness(t, q.data(), f.data(), K.data(), &W);
+    benchmark::DoNotOptimize(f.data());
+    benchmark::DoNotOptimize(K.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["C4_bytes"] = static_cast<double>(Kernel::kC4Size * sizeof(Scalar));
+}
+
+#define STVKC_LAYOUTS(S, R)                                                           \
+  BENCHMARK(BM_Fused<S, R, stvk::C4Layout::packed_triangle>)->Name(#S "/" #R "/tri"); \
+  BENCHMARK(BM_Fused<S, R, stvk::C4Layout::symmetric>)->Name(#S "/" #R "/sym")
+
+STVKC_LAYOUTS(double, 20);
+STVKC_LAYOUTS(double, 30);
+STVKC_LAYOUTS(double, 34);
+STVKC_LAYOUTS(double, 36);
+STVKC_LAYOUTS(double, 38);
+STVKC_LAYOUTS(double, 40);
+STVKC_LAYOUTS(double, 60);
+STVKC_LAYOUTS(float, 30);
+STVKC_LAYOUTS(float, 40);
+STVKC_LAYOUTS(float, 44);
+STVKC_LAYOUTS(float, 48);
+STVKC_LAYOUTS(float, 52);
+STVKC_LAYOUTS(float, 60);
+
+}  // namespace
+
+BENCHMARK_MAIN();
