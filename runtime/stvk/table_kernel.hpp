@@ -22,6 +22,7 @@
 // evaluation, so an instance gets exactly the bits a single call gives it.
 #include <algorithm>
 #include <cstring>
+#include <memory>
 #include <type_traits>
 
 #include "stvk/pack.hpp"
@@ -104,14 +105,17 @@ struct TableKernel {
   // The instance count of a single evaluation, known at compile time so that its loops vanish.
   using One = std::integral_constant<int, 1>;
 
-  // The pair terms of a single evaluation: on the stack, or per thread for the symmetric layout,
-  // whose T is too large for a stack (a few hundred kilobytes at r = 60). The kernel calls no
-  // code of its caller's, so one evaluation at a time per thread uses it.
+  // The pair terms of a single evaluation: on the stack, or for the symmetric layout, whose T is
+  // too large for a stack (hundreds of kilobytes at r = 60), on the heap, allocated by a thread's
+  // first evaluation and kept for its later ones (a thread_local of that size would sit in every
+  // thread's static TLS, evaluating or not). The kernel calls none of its caller's code, so one
+  // evaluation at a time per thread uses it.
   template <class F>
   static void with_terms(F&& f) {
     if constexpr (Layout == C4Layout::symmetric) {
-      static thread_local Terms terms;
-      f(terms);
+      static thread_local std::unique_ptr<Terms> terms;
+      if (!terms) terms.reset(new Terms);
+      f(*terms);
     } else {
       Terms terms;
       f(terms);
