@@ -48,6 +48,54 @@ void BM_Fused(benchmark::State& state) {
   state.counters["C4_bytes"] = static_cast<double>(Kernel::kC4Size * sizeof(Scalar));
 }
 
+// The batch entry on n instances (stvk::BatchStepper's evaluation), per instance.
+template <class Scalar, int R, stvk::C4Layout Layout>
+void BM_Batch(benchmark::State& state) {
+  using Sizes = stvk::TableLayout<Scalar, R>;
+  using Kernel = stvk::TableKernel<Scalar, R, Layout, BenchUnit>;
+  const int n = static_cast<int>(state.range(0));
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  const auto table = [&](long size) {
+    const long bytes = (size * static_cast<long>(sizeof(Scalar)) + 63) / 64 * 64;
+    std::unique_ptr<Scalar[], FreeDeleter> t(static_cast<Scalar*>(std::aligned_alloc(64, bytes)));
+    for (long i = 0; i < size; ++i) t[i] = static_cast<Scalar>(uniform(rng));
+    return t;
+  };
+  const auto k0 = table(Sizes::kPairsPadded), c3t = table(Sizes::kC3Size),
+             c4 = table(Kernel::kC4Size);
+  const stvk::Tables<Scalar> t{k0.get(), c3t.get(), c4.get()};
+  std::vector<std::vector<Scalar>> q(n, std::vector<Scalar>(R)), f(n, std::vector<Scalar>(R)),
+      K(n, std::vector<Scalar>(R * R));
+  std::vector<const Scalar*> qp(n);
+  std::vector<Scalar*> fp(n), Kp(n);
+  for (int i = 0; i < n; ++i) {
+    for (Scalar& x : q[i]) x = static_cast<Scalar>(0.01 * uniform(rng));
+    qp[i] = q[i].data(), fp[i] = f[i].data(), Kp[i] = K[i].data();
+  }
+  std::vector<Scalar> W(n);
+  std::unique_ptr<typename Kernel::Terms[]> scratch(new typename Kernel::Terms[n]);
+  for (auto _ : state) {
+    Kernel::internal_force_and_stiffness_batch(t, n, qp.data(), fp.data(), Kp.data(), W.data(),
+                                               scratch.get());
+    benchmark::ClobberMemory();
+  }
+  state.counters["per_instance_us"] = benchmark::Counter(
+      1e-6 * n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+#define STVKC_BATCH(S, R)                                    \
+  BENCHMARK(BM_Batch<S, R, stvk::C4Layout::packed_triangle>) \
+      ->Name(#S "/" #R "/tri/batch")                         \
+      ->Arg(1)                                               \
+      ->Arg(4)                                               \
+      ->Arg(16);                                             \
+  BENCHMARK(BM_Batch<S, R, stvk::C4Layout::symmetric>)       \
+      ->Name(#S "/" #R "/sym/batch")                         \
+      ->Arg(1)                                               \
+      ->Arg(4)                                               \
+      ->Arg(16)
+
 #define STVKC_LAYOUTS(S, R)                                                           \
   BENCHMARK(BM_Fused<S, R, stvk::C4Layout::packed_triangle>)->Name(#S "/" #R "/tri"); \
   BENCHMARK(BM_Fused<S, R, stvk::C4Layout::symmetric>)->Name(#S "/" #R "/sym")
@@ -65,6 +113,10 @@ STVKC_LAYOUTS(float, 44);
 STVKC_LAYOUTS(float, 48);
 STVKC_LAYOUTS(float, 52);
 STVKC_LAYOUTS(float, 60);
+STVKC_BATCH(double, 30);
+STVKC_BATCH(double, 40);
+STVKC_BATCH(double, 60);
+STVKC_BATCH(float, 60);
 
 }  // namespace
 

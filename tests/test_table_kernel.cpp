@@ -205,6 +205,38 @@ TEST(TableKernel, SymmetricLayoutMatchesReference) {
   expect_kernel_matches_reference<float, 33, C4Layout::symmetric>(kFloatTol, random);
 }
 
+// A batch in the symmetric layout runs in groups of instances (SymmetricC4::kBatchGroup, 8 at
+// r = 40 in double); ten instances span two, and each gets the bits of its single call.
+TEST(TableKernel, SymmetricBatchIsTheSingleCallAcrossGroups) {
+  constexpr int R = 40, N = 10;
+  using Kernel = stvk::TableKernel<double, R, stvk::C4Layout::symmetric, TestUnit>;
+  static_assert(stvk::detail::SymmetricC4<double, R, TestUnit>::kBatchGroup < N);
+  const LaidOut<double, R, stvk::C4Layout::symmetric> laid(random_model(R, 9));
+  const stvk::Tables<double> t = laid.tables();
+  std::mt19937 rng(3);
+  std::normal_distribution<double> normal;
+  std::vector<std::vector<double>> q(N, std::vector<double>(R)), f(N, std::vector<double>(R)),
+      K(N, std::vector<double>(R * R));
+  std::vector<const double*> qp;
+  std::vector<double*> fp, Kp;
+  for (int n = 0; n < N; ++n) {
+    for (double& x : q[n]) x = 0.1 * normal(rng);
+    qp.push_back(q[n].data()), fp.push_back(f[n].data()), Kp.push_back(K[n].data());
+  }
+  std::vector<double> W(N);
+  std::vector<Kernel::Terms> scratch(N);
+  Kernel::internal_force_and_stiffness_batch(t, N, qp.data(), fp.data(), Kp.data(), W.data(),
+                                             scratch.data());
+  for (int n = 0; n < N; ++n) {
+    std::vector<double> f1(R), K1(R * R);
+    double W1 = 0;
+    Kernel::internal_force_and_stiffness(t, q[n].data(), f1.data(), K1.data(), &W1);
+    EXPECT_EQ(f1, f[n]) << "instance " << n;
+    EXPECT_EQ(K1, K[n]) << "instance " << n;
+    EXPECT_EQ(W1, W[n]) << "instance " << n;
+  }
+}
+
 TEST(TableKernel, LayoutSizes) {
   // r = 20 in double: 210 pairs padded to 216; the packed rows are 8, 16, ..., 216 long.
   using L = stvk::TableLayout<double, 20>;

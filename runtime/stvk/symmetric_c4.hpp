@@ -21,6 +21,7 @@
 // the batch entry runs each instance's arithmetic exactly as a single evaluation, with the
 // instance loop inside each pair's rows so that the table streams once for all of them.
 #include <cstring>
+#include <type_traits>
 #include <utility>
 
 #include "stvk/pack.hpp"
@@ -49,8 +50,27 @@ struct SymmetricC4 {
   static_assert(kBlock % W == 0);
   static constexpr int kGroups = (R + kBlock - 1) / kBlock;
 
+  // A batch runs its instances through the table in groups whose T fit in half of the core's
+  // L2 together: with all of them at once, every instance's T left L2 at r >= 40 and a batch
+  // instance cost more than a single call (bench_c4_layouts, batch).
+  static constexpr int kBatchGroup =
+      sizeof(Terms) >= (1u << 20) ? 1 : static_cast<int>((1u << 20) / sizeof(Terms));
+
   template <class Count>
   static void m4(const Scalar* c4, Count count, const Scalar* const* qs, Terms* terms) {
+    if constexpr (std::is_integral_v<Count>) {
+      for (int n0 = 0; n0 < count; n0 += kBatchGroup) {
+        const int n = count - n0 < kBatchGroup ? count - n0 : kBatchGroup;
+        m4_group(c4, n, qs + n0, terms + n0);
+      }
+    } else {
+      m4_group(c4, count, qs, terms);
+    }
+  }
+
+ private:
+  template <class Count>
+  static void m4_group(const Scalar* c4, Count count, const Scalar* const* qs, Terms* terms) {
     for (int n = 0; n < count; ++n) prepare(qs[n], terms[n]);
     const Scalar* block = c4;
     long block_size = 0;  // Σ_{b <= c} row_length(b): the numbers of one pair (c, d)
@@ -70,7 +90,6 @@ struct SymmetricC4 {
     for (int n = 0; n < count; ++n) contract(terms[n]);
   }
 
- private:
   static STVK_INLINE void load(Pack& p, const Scalar* from) { std::memcpy(&p, from, sizeof p); }
   static STVK_INLINE void store(Scalar* to, const Pack& p) { std::memcpy(to, &p, sizeof p); }
 
