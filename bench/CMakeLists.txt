@@ -6,6 +6,24 @@ foreach(src ${STVKC_BENCH_SOURCES})
   target_compile_definitions(${name} PRIVATE STVKC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 
+# bench_solve times the written-out solve of templates/solve.j2 at every r it compares (and past
+# WRITTEN_OUT_SOLVE_MAX_R, where it stops paying), rendered without a model and compiled like a
+# model's .cpp, with the kernel options.
+set(_stvkc_ws_dir ${CMAKE_CURRENT_BINARY_DIR}/written_solves)
+add_custom_command(
+  OUTPUT ${_stvkc_ws_dir}/written_solves.cpp ${_stvkc_ws_dir}/written_solves.hpp
+  COMMAND ${STVKC_PYTHON} ${PROJECT_SOURCE_DIR}/tests/render/render_solves.py -o ${_stvkc_ws_dir}
+          --sizes 4 6 8 10 12 13 14 15 16 18 20 24 26 28
+  DEPENDS ${PROJECT_SOURCE_DIR}/tests/render/render_solves.py ${PROJECT_SOURCE_DIR}/templates/solve.j2
+          ${PROJECT_SOURCE_DIR}/generator/render/stvkc_render/solve.py
+  COMMENT "render_solves: templates/solve.j2 for bench_solve"
+  VERBATIM)
+add_library(stvkc_bench_written_solves STATIC ${_stvkc_ws_dir}/written_solves.cpp)
+target_include_directories(stvkc_bench_written_solves PUBLIC ${_stvkc_ws_dir})
+target_link_libraries(stvkc_bench_written_solves PRIVATE stvkc::kernels)
+target_compile_options(stvkc_bench_written_solves PRIVATE ${STVKC_KERNEL_OPTIONS})
+target_link_libraries(bench_solve PRIVATE stvkc_bench_written_solves)
+
 # The refinement-series tables against beam theory: a plain program, not a Google Benchmark one.
 add_executable(convergence_table ${CMAKE_CURRENT_SOURCE_DIR}/convergence_table.cpp)
 target_link_libraries(convergence_table PRIVATE stvkc_core)

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <random>
 #include <string>
@@ -97,6 +98,19 @@ void expect_matches_reference(const ReducedModel& m, double tol) {
     EXPECT_LE(std::abs(W - W_ref) / std::abs(W_ref), tol);
     EXPECT_LE(std::abs(W2 - W_ref) / std::abs(W_ref), tol);
     EXPECT_LE(std::abs(E - W_ref) / std::abs(W_ref), tol);
+
+    // The model's written-out solve on the Newmark tangent K(q) + a1 I: backward stable, so its
+    // residual is a few roundings of |A| |x| whatever the condition (measured 1e-16 in double).
+    static_assert(stvk::HasSpdSolve<Model>, "every model here is stepped implicitly, r <= 24");
+    const auto s = Model::settings();
+    Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> A = K;
+    A.diagonal().array() += Scalar(1) / (s.beta * s.dt * s.dt);
+    Eigen::Matrix<Scalar, Eigen::Dynamic, 1> x = f;
+    ASSERT_TRUE(Model::solve_spd(A.data(), x.data()));
+    const Eigen::MatrixXd Ad = A.template cast<double>();
+    const Eigen::VectorXd xd = x.template cast<double>(), bd = f.template cast<double>();
+    const double eps = std::numeric_limits<Scalar>::epsilon();
+    EXPECT_LE((Ad * xd - bd).norm(), 64 * eps * (Ad.norm() * xd.norm() + bd.norm()));
   }
   for (double t : {0.0, 0.25, 0.5, 0.75, 10.0}) {
     const Eigen::VectorXd ref = stvkc::reference_external_force(m, t);

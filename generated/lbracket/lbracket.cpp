@@ -6,6 +6,9 @@
 // The coefficient tables of the table form, fed to stvk::TableKernel; they live here, not in the
 // header, so that including the header stays cheap.
 #include "lbracket_model.hpp"
+
+#include <limits>
+
 #include "stvk/table_kernel.hpp"
 
 namespace stvk::models::lbracket {
@@ -2941,5 +2944,469 @@ void Model::internal_force_and_stiffness_batch(int count, const Scalar* const* q
 }
 
 Scalar Model::energy(const Scalar* q) { return Kernel::energy(kTables, q); }
+
+// Written out for r = 16 (920 multiply-adds), compiled once here.
+bool Model::solve_spd(const Scalar* A, Scalar* b) {
+  // A = L D Lᵀ column by column: ld<i>_<j> = l_ij d_j, l<i>_<j> = l_ij, inv<j> = 1 / d_j; each
+  // row of L y = b as soon as the columns it needs are done. A pivot that is not positive and
+  // finite means A is not positive definite in this arithmetic (stvk::detail::SmallLdlt's test);
+  // no branch until the end.
+  constexpr Scalar kMaxPivot = std::numeric_limits<Scalar>::max();
+  bool ok = true;
+  const Scalar d0 = A[0];
+  ok &= (d0 > Scalar(0)) & (d0 <= kMaxPivot);
+  const Scalar inv0 = Scalar(1) / d0;
+  const Scalar ld1_0 = A[16];
+  const Scalar l1_0 = ld1_0 * inv0;
+  const Scalar ld2_0 = A[32];
+  const Scalar l2_0 = ld2_0 * inv0;
+  const Scalar ld3_0 = A[48];
+  const Scalar l3_0 = ld3_0 * inv0;
+  const Scalar ld4_0 = A[64];
+  const Scalar l4_0 = ld4_0 * inv0;
+  const Scalar ld5_0 = A[80];
+  const Scalar l5_0 = ld5_0 * inv0;
+  const Scalar ld6_0 = A[96];
+  const Scalar l6_0 = ld6_0 * inv0;
+  const Scalar ld7_0 = A[112];
+  const Scalar l7_0 = ld7_0 * inv0;
+  const Scalar ld8_0 = A[128];
+  const Scalar l8_0 = ld8_0 * inv0;
+  const Scalar ld9_0 = A[144];
+  const Scalar l9_0 = ld9_0 * inv0;
+  const Scalar ld10_0 = A[160];
+  const Scalar l10_0 = ld10_0 * inv0;
+  const Scalar ld11_0 = A[176];
+  const Scalar l11_0 = ld11_0 * inv0;
+  const Scalar ld12_0 = A[192];
+  const Scalar l12_0 = ld12_0 * inv0;
+  const Scalar ld13_0 = A[208];
+  const Scalar l13_0 = ld13_0 * inv0;
+  const Scalar ld14_0 = A[224];
+  const Scalar l14_0 = ld14_0 * inv0;
+  const Scalar ld15_0 = A[240];
+  const Scalar l15_0 = ld15_0 * inv0;
+  const Scalar y0 = b[0];
+  const Scalar y1 = b[1] - l1_0 * y0;
+  const Scalar d1 = A[17] - ld1_0 * l1_0;
+  ok &= (d1 > Scalar(0)) & (d1 <= kMaxPivot);
+  const Scalar inv1 = Scalar(1) / d1;
+  const Scalar ld2_1 = A[33] - ld2_0 * l1_0;
+  const Scalar l2_1 = ld2_1 * inv1;
+  const Scalar ld3_1 = A[49] - ld3_0 * l1_0;
+  const Scalar l3_1 = ld3_1 * inv1;
+  const Scalar ld4_1 = A[65] - ld4_0 * l1_0;
+  const Scalar l4_1 = ld4_1 * inv1;
+  const Scalar ld5_1 = A[81] - ld5_0 * l1_0;
+  const Scalar l5_1 = ld5_1 * inv1;
+  const Scalar ld6_1 = A[97] - ld6_0 * l1_0;
+  const Scalar l6_1 = ld6_1 * inv1;
+  const Scalar ld7_1 = A[113] - ld7_0 * l1_0;
+  const Scalar l7_1 = ld7_1 * inv1;
+  const Scalar ld8_1 = A[129] - ld8_0 * l1_0;
+  const Scalar l8_1 = ld8_1 * inv1;
+  const Scalar ld9_1 = A[145] - ld9_0 * l1_0;
+  const Scalar l9_1 = ld9_1 * inv1;
+  const Scalar ld10_1 = A[161] - ld10_0 * l1_0;
+  const Scalar l10_1 = ld10_1 * inv1;
+  const Scalar ld11_1 = A[177] - ld11_0 * l1_0;
+  const Scalar l11_1 = ld11_1 * inv1;
+  const Scalar ld12_1 = A[193] - ld12_0 * l1_0;
+  const Scalar l12_1 = ld12_1 * inv1;
+  const Scalar ld13_1 = A[209] - ld13_0 * l1_0;
+  const Scalar l13_1 = ld13_1 * inv1;
+  const Scalar ld14_1 = A[225] - ld14_0 * l1_0;
+  const Scalar l14_1 = ld14_1 * inv1;
+  const Scalar ld15_1 = A[241] - ld15_0 * l1_0;
+  const Scalar l15_1 = ld15_1 * inv1;
+  const Scalar y2 = b[2] - l2_0 * y0 - l2_1 * y1;
+  const Scalar d2 = A[34] - ld2_0 * l2_0 - ld2_1 * l2_1;
+  ok &= (d2 > Scalar(0)) & (d2 <= kMaxPivot);
+  const Scalar inv2 = Scalar(1) / d2;
+  const Scalar ld3_2 = A[50] - ld3_0 * l2_0 - ld3_1 * l2_1;
+  const Scalar l3_2 = ld3_2 * inv2;
+  const Scalar ld4_2 = A[66] - ld4_0 * l2_0 - ld4_1 * l2_1;
+  const Scalar l4_2 = ld4_2 * inv2;
+  const Scalar ld5_2 = A[82] - ld5_0 * l2_0 - ld5_1 * l2_1;
+  const Scalar l5_2 = ld5_2 * inv2;
+  const Scalar ld6_2 = A[98] - ld6_0 * l2_0 - ld6_1 * l2_1;
+  const Scalar l6_2 = ld6_2 * inv2;
+  const Scalar ld7_2 = A[114] - ld7_0 * l2_0 - ld7_1 * l2_1;
+  const Scalar l7_2 = ld7_2 * inv2;
+  const Scalar ld8_2 = A[130] - ld8_0 * l2_0 - ld8_1 * l2_1;
+  const Scalar l8_2 = ld8_2 * inv2;
+  const Scalar ld9_2 = A[146] - ld9_0 * l2_0 - ld9_1 * l2_1;
+  const Scalar l9_2 = ld9_2 * inv2;
+  const Scalar ld10_2 = A[162] - ld10_0 * l2_0 - ld10_1 * l2_1;
+  const Scalar l10_2 = ld10_2 * inv2;
+  const Scalar ld11_2 = A[178] - ld11_0 * l2_0 - ld11_1 * l2_1;
+  const Scalar l11_2 = ld11_2 * inv2;
+  const Scalar ld12_2 = A[194] - ld12_0 * l2_0 - ld12_1 * l2_1;
+  const Scalar l12_2 = ld12_2 * inv2;
+  const Scalar ld13_2 = A[210] - ld13_0 * l2_0 - ld13_1 * l2_1;
+  const Scalar l13_2 = ld13_2 * inv2;
+  const Scalar ld14_2 = A[226] - ld14_0 * l2_0 - ld14_1 * l2_1;
+  const Scalar l14_2 = ld14_2 * inv2;
+  const Scalar ld15_2 = A[242] - ld15_0 * l2_0 - ld15_1 * l2_1;
+  const Scalar l15_2 = ld15_2 * inv2;
+  const Scalar y3 = b[3] - l3_0 * y0 - l3_1 * y1 - l3_2 * y2;
+  const Scalar d3 = A[51] - ld3_0 * l3_0 - ld3_1 * l3_1 - ld3_2 * l3_2;
+  ok &= (d3 > Scalar(0)) & (d3 <= kMaxPivot);
+  const Scalar inv3 = Scalar(1) / d3;
+  const Scalar ld4_3 = A[67] - ld4_0 * l3_0 - ld4_1 * l3_1 - ld4_2 * l3_2;
+  const Scalar l4_3 = ld4_3 * inv3;
+  const Scalar ld5_3 = A[83] - ld5_0 * l3_0 - ld5_1 * l3_1 - ld5_2 * l3_2;
+  const Scalar l5_3 = ld5_3 * inv3;
+  const Scalar ld6_3 = A[99] - ld6_0 * l3_0 - ld6_1 * l3_1 - ld6_2 * l3_2;
+  const Scalar l6_3 = ld6_3 * inv3;
+  const Scalar ld7_3 = A[115] - ld7_0 * l3_0 - ld7_1 * l3_1 - ld7_2 * l3_2;
+  const Scalar l7_3 = ld7_3 * inv3;
+  const Scalar ld8_3 = A[131] - ld8_0 * l3_0 - ld8_1 * l3_1 - ld8_2 * l3_2;
+  const Scalar l8_3 = ld8_3 * inv3;
+  const Scalar ld9_3 = A[147] - ld9_0 * l3_0 - ld9_1 * l3_1 - ld9_2 * l3_2;
+  const Scalar l9_3 = ld9_3 * inv3;
+  const Scalar ld10_3 = A[163] - ld10_0 * l3_0 - ld10_1 * l3_1 - ld10_2 * l3_2;
+  const Scalar l10_3 = ld10_3 * inv3;
+  const Scalar ld11_3 = A[179] - ld11_0 * l3_0 - ld11_1 * l3_1 - ld11_2 * l3_2;
+  const Scalar l11_3 = ld11_3 * inv3;
+  const Scalar ld12_3 = A[195] - ld12_0 * l3_0 - ld12_1 * l3_1 - ld12_2 * l3_2;
+  const Scalar l12_3 = ld12_3 * inv3;
+  const Scalar ld13_3 = A[211] - ld13_0 * l3_0 - ld13_1 * l3_1 - ld13_2 * l3_2;
+  const Scalar l13_3 = ld13_3 * inv3;
+  const Scalar ld14_3 = A[227] - ld14_0 * l3_0 - ld14_1 * l3_1 - ld14_2 * l3_2;
+  const Scalar l14_3 = ld14_3 * inv3;
+  const Scalar ld15_3 = A[243] - ld15_0 * l3_0 - ld15_1 * l3_1 - ld15_2 * l3_2;
+  const Scalar l15_3 = ld15_3 * inv3;
+  const Scalar y4 = b[4] - l4_0 * y0 - l4_1 * y1 - l4_2 * y2 - l4_3 * y3;
+  const Scalar d4 = A[68] - ld4_0 * l4_0 - ld4_1 * l4_1 - ld4_2 * l4_2 - ld4_3 * l4_3;
+  ok &= (d4 > Scalar(0)) & (d4 <= kMaxPivot);
+  const Scalar inv4 = Scalar(1) / d4;
+  const Scalar ld5_4 = A[84] - ld5_0 * l4_0 - ld5_1 * l4_1 - ld5_2 * l4_2 - ld5_3 * l4_3;
+  const Scalar l5_4 = ld5_4 * inv4;
+  const Scalar ld6_4 = A[100] - ld6_0 * l4_0 - ld6_1 * l4_1 - ld6_2 * l4_2 - ld6_3 * l4_3;
+  const Scalar l6_4 = ld6_4 * inv4;
+  const Scalar ld7_4 = A[116] - ld7_0 * l4_0 - ld7_1 * l4_1 - ld7_2 * l4_2 - ld7_3 * l4_3;
+  const Scalar l7_4 = ld7_4 * inv4;
+  const Scalar ld8_4 = A[132] - ld8_0 * l4_0 - ld8_1 * l4_1 - ld8_2 * l4_2 - ld8_3 * l4_3;
+  const Scalar l8_4 = ld8_4 * inv4;
+  const Scalar ld9_4 = A[148] - ld9_0 * l4_0 - ld9_1 * l4_1 - ld9_2 * l4_2 - ld9_3 * l4_3;
+  const Scalar l9_4 = ld9_4 * inv4;
+  const Scalar ld10_4 = A[164] - ld10_0 * l4_0 - ld10_1 * l4_1 - ld10_2 * l4_2 - ld10_3 * l4_3;
+  const Scalar l10_4 = ld10_4 * inv4;
+  const Scalar ld11_4 = A[180] - ld11_0 * l4_0 - ld11_1 * l4_1 - ld11_2 * l4_2 - ld11_3 * l4_3;
+  const Scalar l11_4 = ld11_4 * inv4;
+  const Scalar ld12_4 = A[196] - ld12_0 * l4_0 - ld12_1 * l4_1 - ld12_2 * l4_2 - ld12_3 * l4_3;
+  const Scalar l12_4 = ld12_4 * inv4;
+  const Scalar ld13_4 = A[212] - ld13_0 * l4_0 - ld13_1 * l4_1 - ld13_2 * l4_2 - ld13_3 * l4_3;
+  const Scalar l13_4 = ld13_4 * inv4;
+  const Scalar ld14_4 = A[228] - ld14_0 * l4_0 - ld14_1 * l4_1 - ld14_2 * l4_2 - ld14_3 * l4_3;
+  const Scalar l14_4 = ld14_4 * inv4;
+  const Scalar ld15_4 = A[244] - ld15_0 * l4_0 - ld15_1 * l4_1 - ld15_2 * l4_2 - ld15_3 * l4_3;
+  const Scalar l15_4 = ld15_4 * inv4;
+  const Scalar y5 = b[5] - l5_0 * y0 - l5_1 * y1 - l5_2 * y2 - l5_3 * y3 - l5_4 * y4;
+  const Scalar d5 = A[85] - ld5_0 * l5_0 - ld5_1 * l5_1 - ld5_2 * l5_2 - ld5_3 * l5_3
+      - ld5_4 * l5_4;
+  ok &= (d5 > Scalar(0)) & (d5 <= kMaxPivot);
+  const Scalar inv5 = Scalar(1) / d5;
+  const Scalar ld6_5 = A[101] - ld6_0 * l5_0 - ld6_1 * l5_1 - ld6_2 * l5_2 - ld6_3 * l5_3
+      - ld6_4 * l5_4;
+  const Scalar l6_5 = ld6_5 * inv5;
+  const Scalar ld7_5 = A[117] - ld7_0 * l5_0 - ld7_1 * l5_1 - ld7_2 * l5_2 - ld7_3 * l5_3
+      - ld7_4 * l5_4;
+  const Scalar l7_5 = ld7_5 * inv5;
+  const Scalar ld8_5 = A[133] - ld8_0 * l5_0 - ld8_1 * l5_1 - ld8_2 * l5_2 - ld8_3 * l5_3
+      - ld8_4 * l5_4;
+  const Scalar l8_5 = ld8_5 * inv5;
+  const Scalar ld9_5 = A[149] - ld9_0 * l5_0 - ld9_1 * l5_1 - ld9_2 * l5_2 - ld9_3 * l5_3
+      - ld9_4 * l5_4;
+  const Scalar l9_5 = ld9_5 * inv5;
+  const Scalar ld10_5 = A[165] - ld10_0 * l5_0 - ld10_1 * l5_1 - ld10_2 * l5_2 - ld10_3 * l5_3
+      - ld10_4 * l5_4;
+  const Scalar l10_5 = ld10_5 * inv5;
+  const Scalar ld11_5 = A[181] - ld11_0 * l5_0 - ld11_1 * l5_1 - ld11_2 * l5_2 - ld11_3 * l5_3
+      - ld11_4 * l5_4;
+  const Scalar l11_5 = ld11_5 * inv5;
+  const Scalar ld12_5 = A[197] - ld12_0 * l5_0 - ld12_1 * l5_1 - ld12_2 * l5_2 - ld12_3 * l5_3
+      - ld12_4 * l5_4;
+  const Scalar l12_5 = ld12_5 * inv5;
+  const Scalar ld13_5 = A[213] - ld13_0 * l5_0 - ld13_1 * l5_1 - ld13_2 * l5_2 - ld13_3 * l5_3
+      - ld13_4 * l5_4;
+  const Scalar l13_5 = ld13_5 * inv5;
+  const Scalar ld14_5 = A[229] - ld14_0 * l5_0 - ld14_1 * l5_1 - ld14_2 * l5_2 - ld14_3 * l5_3
+      - ld14_4 * l5_4;
+  const Scalar l14_5 = ld14_5 * inv5;
+  const Scalar ld15_5 = A[245] - ld15_0 * l5_0 - ld15_1 * l5_1 - ld15_2 * l5_2 - ld15_3 * l5_3
+      - ld15_4 * l5_4;
+  const Scalar l15_5 = ld15_5 * inv5;
+  const Scalar y6 = b[6] - l6_0 * y0 - l6_1 * y1 - l6_2 * y2 - l6_3 * y3 - l6_4 * y4 - l6_5 * y5;
+  const Scalar d6 = A[102] - ld6_0 * l6_0 - ld6_1 * l6_1 - ld6_2 * l6_2 - ld6_3 * l6_3
+      - ld6_4 * l6_4 - ld6_5 * l6_5;
+  ok &= (d6 > Scalar(0)) & (d6 <= kMaxPivot);
+  const Scalar inv6 = Scalar(1) / d6;
+  const Scalar ld7_6 = A[118] - ld7_0 * l6_0 - ld7_1 * l6_1 - ld7_2 * l6_2 - ld7_3 * l6_3
+      - ld7_4 * l6_4 - ld7_5 * l6_5;
+  const Scalar l7_6 = ld7_6 * inv6;
+  const Scalar ld8_6 = A[134] - ld8_0 * l6_0 - ld8_1 * l6_1 - ld8_2 * l6_2 - ld8_3 * l6_3
+      - ld8_4 * l6_4 - ld8_5 * l6_5;
+  const Scalar l8_6 = ld8_6 * inv6;
+  const Scalar ld9_6 = A[150] - ld9_0 * l6_0 - ld9_1 * l6_1 - ld9_2 * l6_2 - ld9_3 * l6_3
+      - ld9_4 * l6_4 - ld9_5 * l6_5;
+  const Scalar l9_6 = ld9_6 * inv6;
+  const Scalar ld10_6 = A[166] - ld10_0 * l6_0 - ld10_1 * l6_1 - ld10_2 * l6_2 - ld10_3 * l6_3
+      - ld10_4 * l6_4 - ld10_5 * l6_5;
+  const Scalar l10_6 = ld10_6 * inv6;
+  const Scalar ld11_6 = A[182] - ld11_0 * l6_0 - ld11_1 * l6_1 - ld11_2 * l6_2 - ld11_3 * l6_3
+      - ld11_4 * l6_4 - ld11_5 * l6_5;
+  const Scalar l11_6 = ld11_6 * inv6;
+  const Scalar ld12_6 = A[198] - ld12_0 * l6_0 - ld12_1 * l6_1 - ld12_2 * l6_2 - ld12_3 * l6_3
+      - ld12_4 * l6_4 - ld12_5 * l6_5;
+  const Scalar l12_6 = ld12_6 * inv6;
+  const Scalar ld13_6 = A[214] - ld13_0 * l6_0 - ld13_1 * l6_1 - ld13_2 * l6_2 - ld13_3 * l6_3
+      - ld13_4 * l6_4 - ld13_5 * l6_5;
+  const Scalar l13_6 = ld13_6 * inv6;
+  const Scalar ld14_6 = A[230] - ld14_0 * l6_0 - ld14_1 * l6_1 - ld14_2 * l6_2 - ld14_3 * l6_3
+      - ld14_4 * l6_4 - ld14_5 * l6_5;
+  const Scalar l14_6 = ld14_6 * inv6;
+  const Scalar ld15_6 = A[246] - ld15_0 * l6_0 - ld15_1 * l6_1 - ld15_2 * l6_2 - ld15_3 * l6_3
+      - ld15_4 * l6_4 - ld15_5 * l6_5;
+  const Scalar l15_6 = ld15_6 * inv6;
+  const Scalar y7 = b[7] - l7_0 * y0 - l7_1 * y1 - l7_2 * y2 - l7_3 * y3 - l7_4 * y4 - l7_5 * y5
+      - l7_6 * y6;
+  const Scalar d7 = A[119] - ld7_0 * l7_0 - ld7_1 * l7_1 - ld7_2 * l7_2 - ld7_3 * l7_3
+      - ld7_4 * l7_4 - ld7_5 * l7_5 - ld7_6 * l7_6;
+  ok &= (d7 > Scalar(0)) & (d7 <= kMaxPivot);
+  const Scalar inv7 = Scalar(1) / d7;
+  const Scalar ld8_7 = A[135] - ld8_0 * l7_0 - ld8_1 * l7_1 - ld8_2 * l7_2 - ld8_3 * l7_3
+      - ld8_4 * l7_4 - ld8_5 * l7_5 - ld8_6 * l7_6;
+  const Scalar l8_7 = ld8_7 * inv7;
+  const Scalar ld9_7 = A[151] - ld9_0 * l7_0 - ld9_1 * l7_1 - ld9_2 * l7_2 - ld9_3 * l7_3
+      - ld9_4 * l7_4 - ld9_5 * l7_5 - ld9_6 * l7_6;
+  const Scalar l9_7 = ld9_7 * inv7;
+  const Scalar ld10_7 = A[167] - ld10_0 * l7_0 - ld10_1 * l7_1 - ld10_2 * l7_2 - ld10_3 * l7_3
+      - ld10_4 * l7_4 - ld10_5 * l7_5 - ld10_6 * l7_6;
+  const Scalar l10_7 = ld10_7 * inv7;
+  const Scalar ld11_7 = A[183] - ld11_0 * l7_0 - ld11_1 * l7_1 - ld11_2 * l7_2 - ld11_3 * l7_3
+      - ld11_4 * l7_4 - ld11_5 * l7_5 - ld11_6 * l7_6;
+  const Scalar l11_7 = ld11_7 * inv7;
+  const Scalar ld12_7 = A[199] - ld12_0 * l7_0 - ld12_1 * l7_1 - ld12_2 * l7_2 - ld12_3 * l7_3
+      - ld12_4 * l7_4 - ld12_5 * l7_5 - ld12_6 * l7_6;
+  const Scalar l12_7 = ld12_7 * inv7;
+  const Scalar ld13_7 = A[215] - ld13_0 * l7_0 - ld13_1 * l7_1 - ld13_2 * l7_2 - ld13_3 * l7_3
+      - ld13_4 * l7_4 - ld13_5 * l7_5 - ld13_6 * l7_6;
+  const Scalar l13_7 = ld13_7 * inv7;
+  const Scalar ld14_7 = A[231] - ld14_0 * l7_0 - ld14_1 * l7_1 - ld14_2 * l7_2 - ld14_3 * l7_3
+      - ld14_4 * l7_4 - ld14_5 * l7_5 - ld14_6 * l7_6;
+  const Scalar l14_7 = ld14_7 * inv7;
+  const Scalar ld15_7 = A[247] - ld15_0 * l7_0 - ld15_1 * l7_1 - ld15_2 * l7_2 - ld15_3 * l7_3
+      - ld15_4 * l7_4 - ld15_5 * l7_5 - ld15_6 * l7_6;
+  const Scalar l15_7 = ld15_7 * inv7;
+  const Scalar y8 = b[8] - l8_0 * y0 - l8_1 * y1 - l8_2 * y2 - l8_3 * y3 - l8_4 * y4 - l8_5 * y5
+      - l8_6 * y6 - l8_7 * y7;
+  const Scalar d8 = A[136] - ld8_0 * l8_0 - ld8_1 * l8_1 - ld8_2 * l8_2 - ld8_3 * l8_3
+      - ld8_4 * l8_4 - ld8_5 * l8_5 - ld8_6 * l8_6 - ld8_7 * l8_7;
+  ok &= (d8 > Scalar(0)) & (d8 <= kMaxPivot);
+  const Scalar inv8 = Scalar(1) / d8;
+  const Scalar ld9_8 = A[152] - ld9_0 * l8_0 - ld9_1 * l8_1 - ld9_2 * l8_2 - ld9_3 * l8_3
+      - ld9_4 * l8_4 - ld9_5 * l8_5 - ld9_6 * l8_6 - ld9_7 * l8_7;
+  const Scalar l9_8 = ld9_8 * inv8;
+  const Scalar ld10_8 = A[168] - ld10_0 * l8_0 - ld10_1 * l8_1 - ld10_2 * l8_2 - ld10_3 * l8_3
+      - ld10_4 * l8_4 - ld10_5 * l8_5 - ld10_6 * l8_6 - ld10_7 * l8_7;
+  const Scalar l10_8 = ld10_8 * inv8;
+  const Scalar ld11_8 = A[184] - ld11_0 * l8_0 - ld11_1 * l8_1 - ld11_2 * l8_2 - ld11_3 * l8_3
+      - ld11_4 * l8_4 - ld11_5 * l8_5 - ld11_6 * l8_6 - ld11_7 * l8_7;
+  const Scalar l11_8 = ld11_8 * inv8;
+  const Scalar ld12_8 = A[200] - ld12_0 * l8_0 - ld12_1 * l8_1 - ld12_2 * l8_2 - ld12_3 * l8_3
+      - ld12_4 * l8_4 - ld12_5 * l8_5 - ld12_6 * l8_6 - ld12_7 * l8_7;
+  const Scalar l12_8 = ld12_8 * inv8;
+  const Scalar ld13_8 = A[216] - ld13_0 * l8_0 - ld13_1 * l8_1 - ld13_2 * l8_2 - ld13_3 * l8_3
+      - ld13_4 * l8_4 - ld13_5 * l8_5 - ld13_6 * l8_6 - ld13_7 * l8_7;
+  const Scalar l13_8 = ld13_8 * inv8;
+  const Scalar ld14_8 = A[232] - ld14_0 * l8_0 - ld14_1 * l8_1 - ld14_2 * l8_2 - ld14_3 * l8_3
+      - ld14_4 * l8_4 - ld14_5 * l8_5 - ld14_6 * l8_6 - ld14_7 * l8_7;
+  const Scalar l14_8 = ld14_8 * inv8;
+  const Scalar ld15_8 = A[248] - ld15_0 * l8_0 - ld15_1 * l8_1 - ld15_2 * l8_2 - ld15_3 * l8_3
+      - ld15_4 * l8_4 - ld15_5 * l8_5 - ld15_6 * l8_6 - ld15_7 * l8_7;
+  const Scalar l15_8 = ld15_8 * inv8;
+  const Scalar y9 = b[9] - l9_0 * y0 - l9_1 * y1 - l9_2 * y2 - l9_3 * y3 - l9_4 * y4 - l9_5 * y5
+      - l9_6 * y6 - l9_7 * y7 - l9_8 * y8;
+  const Scalar d9 = A[153] - ld9_0 * l9_0 - ld9_1 * l9_1 - ld9_2 * l9_2 - ld9_3 * l9_3
+      - ld9_4 * l9_4 - ld9_5 * l9_5 - ld9_6 * l9_6 - ld9_7 * l9_7 - ld9_8 * l9_8;
+  ok &= (d9 > Scalar(0)) & (d9 <= kMaxPivot);
+  const Scalar inv9 = Scalar(1) / d9;
+  const Scalar ld10_9 = A[169] - ld10_0 * l9_0 - ld10_1 * l9_1 - ld10_2 * l9_2 - ld10_3 * l9_3
+      - ld10_4 * l9_4 - ld10_5 * l9_5 - ld10_6 * l9_6 - ld10_7 * l9_7 - ld10_8 * l9_8;
+  const Scalar l10_9 = ld10_9 * inv9;
+  const Scalar ld11_9 = A[185] - ld11_0 * l9_0 - ld11_1 * l9_1 - ld11_2 * l9_2 - ld11_3 * l9_3
+      - ld11_4 * l9_4 - ld11_5 * l9_5 - ld11_6 * l9_6 - ld11_7 * l9_7 - ld11_8 * l9_8;
+  const Scalar l11_9 = ld11_9 * inv9;
+  const Scalar ld12_9 = A[201] - ld12_0 * l9_0 - ld12_1 * l9_1 - ld12_2 * l9_2 - ld12_3 * l9_3
+      - ld12_4 * l9_4 - ld12_5 * l9_5 - ld12_6 * l9_6 - ld12_7 * l9_7 - ld12_8 * l9_8;
+  const Scalar l12_9 = ld12_9 * inv9;
+  const Scalar ld13_9 = A[217] - ld13_0 * l9_0 - ld13_1 * l9_1 - ld13_2 * l9_2 - ld13_3 * l9_3
+      - ld13_4 * l9_4 - ld13_5 * l9_5 - ld13_6 * l9_6 - ld13_7 * l9_7 - ld13_8 * l9_8;
+  const Scalar l13_9 = ld13_9 * inv9;
+  const Scalar ld14_9 = A[233] - ld14_0 * l9_0 - ld14_1 * l9_1 - ld14_2 * l9_2 - ld14_3 * l9_3
+      - ld14_4 * l9_4 - ld14_5 * l9_5 - ld14_6 * l9_6 - ld14_7 * l9_7 - ld14_8 * l9_8;
+  const Scalar l14_9 = ld14_9 * inv9;
+  const Scalar ld15_9 = A[249] - ld15_0 * l9_0 - ld15_1 * l9_1 - ld15_2 * l9_2 - ld15_3 * l9_3
+      - ld15_4 * l9_4 - ld15_5 * l9_5 - ld15_6 * l9_6 - ld15_7 * l9_7 - ld15_8 * l9_8;
+  const Scalar l15_9 = ld15_9 * inv9;
+  const Scalar y10 = b[10] - l10_0 * y0 - l10_1 * y1 - l10_2 * y2 - l10_3 * y3 - l10_4 * y4
+      - l10_5 * y5 - l10_6 * y6 - l10_7 * y7 - l10_8 * y8 - l10_9 * y9;
+  const Scalar d10 = A[170] - ld10_0 * l10_0 - ld10_1 * l10_1 - ld10_2 * l10_2 - ld10_3 * l10_3
+      - ld10_4 * l10_4 - ld10_5 * l10_5 - ld10_6 * l10_6 - ld10_7 * l10_7 - ld10_8 * l10_8
+      - ld10_9 * l10_9;
+  ok &= (d10 > Scalar(0)) & (d10 <= kMaxPivot);
+  const Scalar inv10 = Scalar(1) / d10;
+  const Scalar ld11_10 = A[186] - ld11_0 * l10_0 - ld11_1 * l10_1 - ld11_2 * l10_2 - ld11_3 * l10_3
+      - ld11_4 * l10_4 - ld11_5 * l10_5 - ld11_6 * l10_6 - ld11_7 * l10_7 - ld11_8 * l10_8
+      - ld11_9 * l10_9;
+  const Scalar l11_10 = ld11_10 * inv10;
+  const Scalar ld12_10 = A[202] - ld12_0 * l10_0 - ld12_1 * l10_1 - ld12_2 * l10_2 - ld12_3 * l10_3
+      - ld12_4 * l10_4 - ld12_5 * l10_5 - ld12_6 * l10_6 - ld12_7 * l10_7 - ld12_8 * l10_8
+      - ld12_9 * l10_9;
+  const Scalar l12_10 = ld12_10 * inv10;
+  const Scalar ld13_10 = A[218] - ld13_0 * l10_0 - ld13_1 * l10_1 - ld13_2 * l10_2 - ld13_3 * l10_3
+      - ld13_4 * l10_4 - ld13_5 * l10_5 - ld13_6 * l10_6 - ld13_7 * l10_7 - ld13_8 * l10_8
+      - ld13_9 * l10_9;
+  const Scalar l13_10 = ld13_10 * inv10;
+  const Scalar ld14_10 = A[234] - ld14_0 * l10_0 - ld14_1 * l10_1 - ld14_2 * l10_2 - ld14_3 * l10_3
+      - ld14_4 * l10_4 - ld14_5 * l10_5 - ld14_6 * l10_6 - ld14_7 * l10_7 - ld14_8 * l10_8
+      - ld14_9 * l10_9;
+  const Scalar l14_10 = ld14_10 * inv10;
+  const Scalar ld15_10 = A[250] - ld15_0 * l10_0 - ld15_1 * l10_1 - ld15_2 * l10_2 - ld15_3 * l10_3
+      - ld15_4 * l10_4 - ld15_5 * l10_5 - ld15_6 * l10_6 - ld15_7 * l10_7 - ld15_8 * l10_8
+      - ld15_9 * l10_9;
+  const Scalar l15_10 = ld15_10 * inv10;
+  const Scalar y11 = b[11] - l11_0 * y0 - l11_1 * y1 - l11_2 * y2 - l11_3 * y3 - l11_4 * y4
+      - l11_5 * y5 - l11_6 * y6 - l11_7 * y7 - l11_8 * y8 - l11_9 * y9 - l11_10 * y10;
+  const Scalar d11 = A[187] - ld11_0 * l11_0 - ld11_1 * l11_1 - ld11_2 * l11_2 - ld11_3 * l11_3
+      - ld11_4 * l11_4 - ld11_5 * l11_5 - ld11_6 * l11_6 - ld11_7 * l11_7 - ld11_8 * l11_8
+      - ld11_9 * l11_9 - ld11_10 * l11_10;
+  ok &= (d11 > Scalar(0)) & (d11 <= kMaxPivot);
+  const Scalar inv11 = Scalar(1) / d11;
+  const Scalar ld12_11 = A[203] - ld12_0 * l11_0 - ld12_1 * l11_1 - ld12_2 * l11_2 - ld12_3 * l11_3
+      - ld12_4 * l11_4 - ld12_5 * l11_5 - ld12_6 * l11_6 - ld12_7 * l11_7 - ld12_8 * l11_8
+      - ld12_9 * l11_9 - ld12_10 * l11_10;
+  const Scalar l12_11 = ld12_11 * inv11;
+  const Scalar ld13_11 = A[219] - ld13_0 * l11_0 - ld13_1 * l11_1 - ld13_2 * l11_2 - ld13_3 * l11_3
+      - ld13_4 * l11_4 - ld13_5 * l11_5 - ld13_6 * l11_6 - ld13_7 * l11_7 - ld13_8 * l11_8
+      - ld13_9 * l11_9 - ld13_10 * l11_10;
+  const Scalar l13_11 = ld13_11 * inv11;
+  const Scalar ld14_11 = A[235] - ld14_0 * l11_0 - ld14_1 * l11_1 - ld14_2 * l11_2 - ld14_3 * l11_3
+      - ld14_4 * l11_4 - ld14_5 * l11_5 - ld14_6 * l11_6 - ld14_7 * l11_7 - ld14_8 * l11_8
+      - ld14_9 * l11_9 - ld14_10 * l11_10;
+  const Scalar l14_11 = ld14_11 * inv11;
+  const Scalar ld15_11 = A[251] - ld15_0 * l11_0 - ld15_1 * l11_1 - ld15_2 * l11_2 - ld15_3 * l11_3
+      - ld15_4 * l11_4 - ld15_5 * l11_5 - ld15_6 * l11_6 - ld15_7 * l11_7 - ld15_8 * l11_8
+      - ld15_9 * l11_9 - ld15_10 * l11_10;
+  const Scalar l15_11 = ld15_11 * inv11;
+  const Scalar y12 = b[12] - l12_0 * y0 - l12_1 * y1 - l12_2 * y2 - l12_3 * y3 - l12_4 * y4
+      - l12_5 * y5 - l12_6 * y6 - l12_7 * y7 - l12_8 * y8 - l12_9 * y9 - l12_10 * y10
+      - l12_11 * y11;
+  const Scalar d12 = A[204] - ld12_0 * l12_0 - ld12_1 * l12_1 - ld12_2 * l12_2 - ld12_3 * l12_3
+      - ld12_4 * l12_4 - ld12_5 * l12_5 - ld12_6 * l12_6 - ld12_7 * l12_7 - ld12_8 * l12_8
+      - ld12_9 * l12_9 - ld12_10 * l12_10 - ld12_11 * l12_11;
+  ok &= (d12 > Scalar(0)) & (d12 <= kMaxPivot);
+  const Scalar inv12 = Scalar(1) / d12;
+  const Scalar ld13_12 = A[220] - ld13_0 * l12_0 - ld13_1 * l12_1 - ld13_2 * l12_2 - ld13_3 * l12_3
+      - ld13_4 * l12_4 - ld13_5 * l12_5 - ld13_6 * l12_6 - ld13_7 * l12_7 - ld13_8 * l12_8
+      - ld13_9 * l12_9 - ld13_10 * l12_10 - ld13_11 * l12_11;
+  const Scalar l13_12 = ld13_12 * inv12;
+  const Scalar ld14_12 = A[236] - ld14_0 * l12_0 - ld14_1 * l12_1 - ld14_2 * l12_2 - ld14_3 * l12_3
+      - ld14_4 * l12_4 - ld14_5 * l12_5 - ld14_6 * l12_6 - ld14_7 * l12_7 - ld14_8 * l12_8
+      - ld14_9 * l12_9 - ld14_10 * l12_10 - ld14_11 * l12_11;
+  const Scalar l14_12 = ld14_12 * inv12;
+  const Scalar ld15_12 = A[252] - ld15_0 * l12_0 - ld15_1 * l12_1 - ld15_2 * l12_2 - ld15_3 * l12_3
+      - ld15_4 * l12_4 - ld15_5 * l12_5 - ld15_6 * l12_6 - ld15_7 * l12_7 - ld15_8 * l12_8
+      - ld15_9 * l12_9 - ld15_10 * l12_10 - ld15_11 * l12_11;
+  const Scalar l15_12 = ld15_12 * inv12;
+  const Scalar y13 = b[13] - l13_0 * y0 - l13_1 * y1 - l13_2 * y2 - l13_3 * y3 - l13_4 * y4
+      - l13_5 * y5 - l13_6 * y6 - l13_7 * y7 - l13_8 * y8 - l13_9 * y9 - l13_10 * y10
+      - l13_11 * y11 - l13_12 * y12;
+  const Scalar d13 = A[221] - ld13_0 * l13_0 - ld13_1 * l13_1 - ld13_2 * l13_2 - ld13_3 * l13_3
+      - ld13_4 * l13_4 - ld13_5 * l13_5 - ld13_6 * l13_6 - ld13_7 * l13_7 - ld13_8 * l13_8
+      - ld13_9 * l13_9 - ld13_10 * l13_10 - ld13_11 * l13_11 - ld13_12 * l13_12;
+  ok &= (d13 > Scalar(0)) & (d13 <= kMaxPivot);
+  const Scalar inv13 = Scalar(1) / d13;
+  const Scalar ld14_13 = A[237] - ld14_0 * l13_0 - ld14_1 * l13_1 - ld14_2 * l13_2 - ld14_3 * l13_3
+      - ld14_4 * l13_4 - ld14_5 * l13_5 - ld14_6 * l13_6 - ld14_7 * l13_7 - ld14_8 * l13_8
+      - ld14_9 * l13_9 - ld14_10 * l13_10 - ld14_11 * l13_11 - ld14_12 * l13_12;
+  const Scalar l14_13 = ld14_13 * inv13;
+  const Scalar ld15_13 = A[253] - ld15_0 * l13_0 - ld15_1 * l13_1 - ld15_2 * l13_2 - ld15_3 * l13_3
+      - ld15_4 * l13_4 - ld15_5 * l13_5 - ld15_6 * l13_6 - ld15_7 * l13_7 - ld15_8 * l13_8
+      - ld15_9 * l13_9 - ld15_10 * l13_10 - ld15_11 * l13_11 - ld15_12 * l13_12;
+  const Scalar l15_13 = ld15_13 * inv13;
+  const Scalar y14 = b[14] - l14_0 * y0 - l14_1 * y1 - l14_2 * y2 - l14_3 * y3 - l14_4 * y4
+      - l14_5 * y5 - l14_6 * y6 - l14_7 * y7 - l14_8 * y8 - l14_9 * y9 - l14_10 * y10
+      - l14_11 * y11 - l14_12 * y12 - l14_13 * y13;
+  const Scalar d14 = A[238] - ld14_0 * l14_0 - ld14_1 * l14_1 - ld14_2 * l14_2 - ld14_3 * l14_3
+      - ld14_4 * l14_4 - ld14_5 * l14_5 - ld14_6 * l14_6 - ld14_7 * l14_7 - ld14_8 * l14_8
+      - ld14_9 * l14_9 - ld14_10 * l14_10 - ld14_11 * l14_11 - ld14_12 * l14_12 - ld14_13 * l14_13;
+  ok &= (d14 > Scalar(0)) & (d14 <= kMaxPivot);
+  const Scalar inv14 = Scalar(1) / d14;
+  const Scalar ld15_14 = A[254] - ld15_0 * l14_0 - ld15_1 * l14_1 - ld15_2 * l14_2 - ld15_3 * l14_3
+      - ld15_4 * l14_4 - ld15_5 * l14_5 - ld15_6 * l14_6 - ld15_7 * l14_7 - ld15_8 * l14_8
+      - ld15_9 * l14_9 - ld15_10 * l14_10 - ld15_11 * l14_11 - ld15_12 * l14_12 - ld15_13 * l14_13;
+  const Scalar l15_14 = ld15_14 * inv14;
+  const Scalar y15 = b[15] - l15_0 * y0 - l15_1 * y1 - l15_2 * y2 - l15_3 * y3 - l15_4 * y4
+      - l15_5 * y5 - l15_6 * y6 - l15_7 * y7 - l15_8 * y8 - l15_9 * y9 - l15_10 * y10
+      - l15_11 * y11 - l15_12 * y12 - l15_13 * y13 - l15_14 * y14;
+  const Scalar d15 = A[255] - ld15_0 * l15_0 - ld15_1 * l15_1 - ld15_2 * l15_2 - ld15_3 * l15_3
+      - ld15_4 * l15_4 - ld15_5 * l15_5 - ld15_6 * l15_6 - ld15_7 * l15_7 - ld15_8 * l15_8
+      - ld15_9 * l15_9 - ld15_10 * l15_10 - ld15_11 * l15_11 - ld15_12 * l15_12 - ld15_13 * l15_13
+      - ld15_14 * l15_14;
+  ok &= (d15 > Scalar(0)) & (d15 <= kMaxPivot);
+  const Scalar inv15 = Scalar(1) / d15;
+  if (!ok) return false;  // b as it was: the caller's fallback solves it
+  // Lᵀ x = D⁻¹ y, from the last row up.
+  const Scalar x15 = y15 * inv15;
+  b[15] = x15;
+  const Scalar x14 = y14 * inv14 - l15_14 * x15;
+  b[14] = x14;
+  const Scalar x13 = y13 * inv13 - l15_13 * x15 - l14_13 * x14;
+  b[13] = x13;
+  const Scalar x12 = y12 * inv12 - l15_12 * x15 - l14_12 * x14 - l13_12 * x13;
+  b[12] = x12;
+  const Scalar x11 = y11 * inv11 - l15_11 * x15 - l14_11 * x14 - l13_11 * x13 - l12_11 * x12;
+  b[11] = x11;
+  const Scalar x10 = y10 * inv10 - l15_10 * x15 - l14_10 * x14 - l13_10 * x13 - l12_10 * x12
+      - l11_10 * x11;
+  b[10] = x10;
+  const Scalar x9 = y9 * inv9 - l15_9 * x15 - l14_9 * x14 - l13_9 * x13 - l12_9 * x12 - l11_9 * x11
+      - l10_9 * x10;
+  b[9] = x9;
+  const Scalar x8 = y8 * inv8 - l15_8 * x15 - l14_8 * x14 - l13_8 * x13 - l12_8 * x12 - l11_8 * x11
+      - l10_8 * x10 - l9_8 * x9;
+  b[8] = x8;
+  const Scalar x7 = y7 * inv7 - l15_7 * x15 - l14_7 * x14 - l13_7 * x13 - l12_7 * x12 - l11_7 * x11
+      - l10_7 * x10 - l9_7 * x9 - l8_7 * x8;
+  b[7] = x7;
+  const Scalar x6 = y6 * inv6 - l15_6 * x15 - l14_6 * x14 - l13_6 * x13 - l12_6 * x12 - l11_6 * x11
+      - l10_6 * x10 - l9_6 * x9 - l8_6 * x8 - l7_6 * x7;
+  b[6] = x6;
+  const Scalar x5 = y5 * inv5 - l15_5 * x15 - l14_5 * x14 - l13_5 * x13 - l12_5 * x12 - l11_5 * x11
+      - l10_5 * x10 - l9_5 * x9 - l8_5 * x8 - l7_5 * x7 - l6_5 * x6;
+  b[5] = x5;
+  const Scalar x4 = y4 * inv4 - l15_4 * x15 - l14_4 * x14 - l13_4 * x13 - l12_4 * x12 - l11_4 * x11
+      - l10_4 * x10 - l9_4 * x9 - l8_4 * x8 - l7_4 * x7 - l6_4 * x6 - l5_4 * x5;
+  b[4] = x4;
+  const Scalar x3 = y3 * inv3 - l15_3 * x15 - l14_3 * x14 - l13_3 * x13 - l12_3 * x12 - l11_3 * x11
+      - l10_3 * x10 - l9_3 * x9 - l8_3 * x8 - l7_3 * x7 - l6_3 * x6 - l5_3 * x5 - l4_3 * x4;
+  b[3] = x3;
+  const Scalar x2 = y2 * inv2 - l15_2 * x15 - l14_2 * x14 - l13_2 * x13 - l12_2 * x12 - l11_2 * x11
+      - l10_2 * x10 - l9_2 * x9 - l8_2 * x8 - l7_2 * x7 - l6_2 * x6 - l5_2 * x5 - l4_2 * x4
+      - l3_2 * x3;
+  b[2] = x2;
+  const Scalar x1 = y1 * inv1 - l15_1 * x15 - l14_1 * x14 - l13_1 * x13 - l12_1 * x12 - l11_1 * x11
+      - l10_1 * x10 - l9_1 * x9 - l8_1 * x8 - l7_1 * x7 - l6_1 * x6 - l5_1 * x5 - l4_1 * x4
+      - l3_1 * x3 - l2_1 * x2;
+  b[1] = x1;
+  const Scalar x0 = y0 * inv0 - l15_0 * x15 - l14_0 * x14 - l13_0 * x13 - l12_0 * x12 - l11_0 * x11
+      - l10_0 * x10 - l9_0 * x9 - l8_0 * x8 - l7_0 * x7 - l6_0 * x6 - l5_0 * x5 - l4_0 * x4
+      - l3_0 * x3 - l2_0 * x2 - l1_0 * x1;
+  b[0] = x0;
+  return true;
+}
 
 }  // namespace stvk::models::lbracket

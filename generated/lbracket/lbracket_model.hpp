@@ -57,6 +57,12 @@ struct Model {
   // W = qᵀ (½ K0 + M3 + M4) q.
   static Scalar energy(const Scalar* q);
 
+  // b := A⁻¹ b for the r × r solves of a step (A symmetric, row-major, its lower triangle read):
+  // L D Lᵀ without pivoting written out for r = 16, which stvk::DenseSpdSolve uses in place of
+  // its own. False, b as it was, when a pivot is not positive and finite (A is not positive
+  // definite): the stepper then falls back to a pivoted factorization.
+  static bool solve_spd(const Scalar* A, Scalar* b);
+
   // f_ext(t): the sum of the reduced loads Uᵀ f_k active at t (start <= t <= end); overwrites f.
   static void external_force(Scalar t, Scalar* f) {
     for (int i = 0; i < r; ++i) f[i] = 0;

@@ -52,7 +52,7 @@ class CentralDifferenceStepper : public detail::StepperState<Model> {
       } else {
         rhs_ -= alpha * (this->mass_ * vpred_);
         A_ = (Scalar(1) + s.gamma * dt * alpha) * this->mass_;
-        if (!solver_.solve(A_, rhs_, fallback)) return this->diverge();
+        if (!solver_.solve(A_, rhs_, fallback, this->model_)) return this->diverge();
         this->a_ = rhs_;
       }
     } else {
@@ -61,7 +61,7 @@ class CentralDifferenceStepper : public detail::StepperState<Model> {
         this->model_.stiffness(this->q_.data(), K_.data());
         rhs_ = this->load_ - this->f_ - alpha * (this->mass_ * vpred_) - betaK * (K_ * vpred_);
         A_ = (Scalar(1) + s.gamma * dt * alpha) * this->mass_ + (s.gamma * dt * betaK) * K_;
-        if (!solver_.solve(A_, rhs_, fallback)) return this->diverge();
+        if (!solver_.solve(A_, rhs_, fallback, this->model_)) return this->diverge();
         this->a_ = rhs_;
       } else {
         return this->diverge();  // stiffness damping needs a model generated with stiffness

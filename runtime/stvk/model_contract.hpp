@@ -18,6 +18,11 @@
 //   mass(M)                     Uᵀ M U, r × r, when kMassIdentity is false (else it is I)
 //   stiffness(q, K)             K(q) alone, for explicit stepping with stiffness damping
 //                               (HasStiffness)
+//   solve_spd(A, b)             b := A⁻¹ b for a symmetric A, r × r row-major (its lower triangle
+//   is
+//                               read), by a factorization written out for this r; false, b as it
+//                               was, when A is not positive definite (HasSpdSolve). The steppers'
+//                               r × r solves use it when it is there (stvk/dense_solve.hpp)
 // This header has no Eigen, so a model's kernel translation unit can check its own contract.
 #include <concepts>
 
@@ -48,6 +53,11 @@ concept HasLoads = requires(const M& m, typename M::Scalar t, typename M::Scalar
 template <class M>
 concept HasStiffness = requires(const M& m, const typename M::Scalar* q, typename M::Scalar* K) {
   m.stiffness(q, K);
+};
+
+template <class M>
+concept HasSpdSolve = requires(const M& m, const typename M::Scalar* A, typename M::Scalar* b) {
+  { m.solve_spd(A, b) } -> std::same_as<bool>;
 };
 
 template <class M>

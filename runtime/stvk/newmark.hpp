@@ -1,8 +1,9 @@
 #pragma once
 // Implicit Newmark for a reduced model: M q̈ + (αM + βK(q)) q̇ + f(q) = f_ext(t) + f_user, with a
 // fixed number of Newton iterations per step (one linearization per step, as in Barbič-James, by
-// default) and an r × r SPD solve (LDLᵀ without pivoting for small r, Cholesky above, pivoted
-// LDLᵀ as the fallback: DenseSpdSolve). Nothing allocates in a step for a fixed-size model.
+// default) and an r × r SPD solve (the model's own written-out one when it has it, else LDLᵀ
+// without pivoting for small r, Cholesky above; pivoted LDLᵀ as the fallback: DenseSpdSolve).
+// Nothing allocates in a step for a fixed-size model.
 #include <Eigen/Core>
 
 #include "stvk/central_difference.hpp"
@@ -74,7 +75,7 @@ class NewmarkStepper : public detail::StepperState<Model> {
       }
       if (betaK != Scalar(0)) r_.noalias() += betaK * (K_ * this->v_);
       bool used = false;
-      if (!solver_.solve(A_, r_, used)) return this->diverge();
+      if (!solver_.solve(A_, r_, used, this->model_)) return this->diverge();
       fallback = fallback || used;
       this->q_ -= r_;
     }

@@ -284,7 +284,7 @@ class SafeNewmarkStepper : public detail::StepperState<Model> {
     }
     if (it == 0) at_.g0 = g_.norm();
     d_ = -g_;
-    if (!solver_.solve_if_spd(A_, d_)) {
+    if (!solver_.solve_if_spd(A_, d_, this->model_)) {
       d_ = -g_;
       modified_.factor(A_);
       modified_.solve_in_place(d_);

@@ -3,11 +3,14 @@
 // DenseSpdSolve below detail::kSmallLdltMaxSize. No square roots, one division per column, and
 // solves that only multiply: at these sizes the time is the chain of dependent operations, which
 // Eigen's general LLT makes longer. Without pivoting it is as stable as Cholesky for positive
-// definite matrices, and a pivot that is not positive (or not a number) means A is not one:
+// definite matrices, and a pivot that is not positive and finite means A is not one in this
+// arithmetic (the same test as the written-out solve of a generated model, templates/solve.j2):
 // factor() then returns false and the caller falls back.
 // The column loop is unrolled in full, so that each column's few dependent operations overlap with
 // the next column's independent ones: g++ 12 leaves it rolled without the pragma (clang 14 unrolls
 // it either way); bench/bench_solve measures the difference.
+#include <limits>
+
 #if defined(__GNUC__)  // also Clang
 #define STVK_SMALL_LDLT_UNROLL _Pragma("GCC unroll 32")
 #else
@@ -30,7 +33,7 @@ class SmallLdlt {
     for (int j = 0; j < R; ++j) {
       Scalar d = a(j, j);
       for (int k = 0; k < j; ++k) d -= ld_[j][k] * l_[j][k];
-      if (!(d > Scalar(0))) return false;
+      if (!(d > Scalar(0) && d <= std::numeric_limits<Scalar>::max())) return false;
       const Scalar inv = Scalar(1) / d;
       inv_d_[j] = inv;
       for (int i = j + 1; i < R; ++i) {

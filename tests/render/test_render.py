@@ -20,7 +20,7 @@ sys.path.insert(0, os.path.join(ROOT, "generator", "render"))
 sys.path.insert(0, os.path.join(ROOT, "tests", "golden"))
 
 import make_synthetic_model  # noqa: E402
-from stvkc_render import cli, forms, literals, model_file  # noqa: E402
+from stvkc_render import cli, forms, literals, model_file, solve  # noqa: E402
 
 
 def nearest_float32(x: Fraction):
@@ -282,6 +282,23 @@ class Rendering(Fixture):
         self.assertIn("kC4Packed[Kernel::kC4Size]", big_cpp)
         self.assertNotIn("kC4Full", big_cpp)
 
+    def test_written_solve_threshold(self):
+        # solve_spd up to solve.WRITTEN_OUT_SOLVE_MAX_R, in the .cpp of the table form and inline
+        # in the header of the unrolled one (which may have no .cpp); none above it.
+        r = solve.WRITTEN_OUT_SOLVE_MAX_R
+        small = model_file.load(self.make("--r", str(r), name="small"))
+        big = model_file.load(self.make("--r", str(r + 1), name="big"))
+        files = cli.render(small, "table", "double")[0]
+        self.assertIn("bool Model::solve_spd(const Scalar* A, Scalar* b) {", files["small.cpp"])
+        self.assertIn(f"(d{r - 1} <= kMaxPivot)", files["small.cpp"])
+        self.assertIn("static bool solve_spd(const Scalar* A, Scalar* b);",
+                      files["small_model.hpp"])
+        self.assertNotIn("solve_spd", "".join(cli.render(big, "table", "double")[0].values()))
+        tiny = model_file.load(self.make("--r", "3", name="tiny"))
+        header = cli.render(tiny, "unrolled", "double")[0]["tiny_model.hpp"]
+        self.assertIn("static bool solve_spd(const Scalar* A, Scalar* b) {", header)
+        self.assertIn("#include <limits>", header)
+
     def test_unrolled_prunes_exact_zeros(self):
         p = self.make("--zeros")
         m = model_file.load(p)
@@ -298,16 +315,18 @@ class Rendering(Fixture):
             ("--loads", "0"): ([], ["external_force", "damping_", "void mass(",
                                     "displacement("]),
             ("--beta", "0"): (["CentralDifferenceStepper", "central_difference.hpp"],
-                              ["stiffness(", "internal_force_and_stiffness", "NewmarkStepper"]),
+                              ["stiffness(", "internal_force_and_stiffness", "NewmarkStepper",
+                               "solve_spd"]),
             ("--beta", "0", "--damping-stiffness", "0.01"): (
-                ["stiffness(", "s.damping_stiffness = 0.01;"], []),
+                ["stiffness(", "s.damping_stiffness = 0.01;", "solve_spd"], []),
+            ("--beta", "0", "--mass-nonidentity"): (["solve_spd"], ["stiffness("]),
             ("--damping-mass", "0.3"): (["s.damping_mass = 0.3;", "s.damping_stiffness = 0.0;"],
                                         []),
             ("--mass-nonidentity", "--embed-mesh"): (
                 ["static void mass(Scalar* M)", "kMassIdentity = false", "displacement(",
                  "triangles()", "kBasisT"], []),
             (): (["internal_force(", "energy(const Scalar* q)", "stiffness(", "external_force(",
-                  "kMassIdentity = true", "NewmarkStepper"],
+                  "kMassIdentity = true", "NewmarkStepper", "solve_spd", "(d3 <= kMaxPivot)"],
                  ["damping_", "void mass(", "displacement(", "kBasisT"]),
         }
         for k, (options, (present, absent)) in enumerate(cases.items()):

@@ -6,12 +6,15 @@ Leave-out rules (only what the scene needs is emitted):
 - no damping constants when both Rayleigh terms are zero (stvk::Settings defaults them to zero);
 - external_force(t, f) only when the scene has loads;
 - mass(M) only when the reduced mass is not the identity;
-- displacement(q, u), rest positions and elements only with codegen.embed_mesh.
+- displacement(q, u), rest positions and elements only with codegen.embed_mesh;
+- solve_spd(A, b) only when a stepper factors an r x r matrix and r is at most
+  solve.WRITTEN_OUT_SOLVE_MAX_R (above it the runtime's own factorization is faster).
 """
 import os
 
 from . import forms
 from . import literals
+from . import solve
 
 TEMPLATE_SOLVER = "solver.hpp.j2"  # <name>.hpp: the model and its stepper, what an app includes
 TEMPLATE_HPP = "model.hpp.j2"  # <name>_model.hpp: the model alone, no Eigen
@@ -101,6 +104,9 @@ def build(model, form_requested, scalar, name):
             "surface": [str(v) for v in _boundary_triangles(model.elements)]
             if model.dim == 3 else None,
         }
+    ctx["solve"] = (solve.written_out_solve(model.r)
+                    if solve.needs_solve(model) and model.r <= solve.WRITTEN_OUT_SOLVE_MAX_R
+                    else None)
     if form == "unrolled":
         ctx["kernel"] = forms.unrolled_kernel(model, scalar)
     else:
