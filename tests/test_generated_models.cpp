@@ -100,7 +100,8 @@ void expect_matches_reference(const ReducedModel& m, double tol) {
     EXPECT_LE(std::abs(E - W_ref) / std::abs(W_ref), tol);
 
     // The model's written-out solve on the Newmark tangent K(q) + a1 I: backward stable, so its
-    // residual is a few roundings of |A| |x| whatever the condition (measured 1e-16 in double).
+    // residual is a few roundings of |A| |x| whatever the condition; 64 ε leaves room for the
+    // sums of r = 20 terms.
     static_assert(stvk::HasSpdSolve<Model>, "every model here is stepped implicitly, r <= 24");
     const auto s = Model::settings();
     Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> A = K;

@@ -18,10 +18,9 @@
 //   mass(M)                     Uᵀ M U, r × r, when kMassIdentity is false (else it is I)
 //   stiffness(q, K)             K(q) alone, for explicit stepping with stiffness damping
 //                               (HasStiffness)
-//   solve_spd(A, b)             b := A⁻¹ b for a symmetric A, r × r row-major (its lower triangle
-//   is
-//                               read), by a factorization written out for this r; false, b as it
-//                               was, when A is not positive definite (HasSpdSolve). The steppers'
+//   solve_spd(A, b)             b := A⁻¹ b, A symmetric r × r row-major (lower triangle read),
+//                               by a factorization written out for this r; false, b as it was,
+//                               when A is not positive definite (HasSpdSolve). The steppers'
 //                               r × r solves use it when it is there (stvk/dense_solve.hpp)
 // This header has no Eigen, so a model's kernel translation unit can check its own contract.
 #include <concepts>
