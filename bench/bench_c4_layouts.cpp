@@ -21,23 +21,32 @@ struct FreeDeleter {
   void operator()(void* p) const { std::free(p); }
 };
 
+// Random K0, C3 and C4 tables in the layout's sizes, 64-byte aligned.
 template <class Scalar, int R, stvk::C4Layout Layout>
-void BM_Fused(benchmark::State& state) {
-  using Sizes = stvk::TableLayout<Scalar, R>;
+struct RandomTables {
   using Kernel = stvk::TableKernel<Scalar, R, Layout, BenchUnit>;
-  std::mt19937 rng(1);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  const auto table = [&](long n) {
+  std::mt19937 rng{1};
+  std::uniform_real_distribution<double> uniform{-1.0, 1.0};
+  std::unique_ptr<Scalar[], FreeDeleter> k0 = table(Kernel::kPairsPadded),
+                                         c3t = table(stvk::TableLayout<Scalar, R>::kC3Size),
+                                         c4 = table(Kernel::kC4Size);
+  std::unique_ptr<Scalar[], FreeDeleter> table(long n) {
     const long bytes = (n * static_cast<long>(sizeof(Scalar)) + 63) / 64 * 64;
     std::unique_ptr<Scalar[], FreeDeleter> t(static_cast<Scalar*>(std::aligned_alloc(64, bytes)));
     for (long i = 0; i < n; ++i) t[i] = static_cast<Scalar>(uniform(rng));
     return t;
-  };
-  const auto k0 = table(Sizes::kPairsPadded), c3t = table(Sizes::kC3Size),
-             c4 = table(Kernel::kC4Size);
-  const stvk::Tables<Scalar> t{k0.get(), c3t.get(), c4.get()};
+  }
+  stvk::Tables<Scalar> tables() const { return {k0.get(), c3t.get(), c4.get()}; }
+  Scalar small() { return static_cast<Scalar>(0.01 * uniform(rng)); }
+};
+
+template <class Scalar, int R, stvk::C4Layout Layout>
+void BM_Fused(benchmark::State& state) {
+  using Kernel = stvk::TableKernel<Scalar, R, Layout, BenchUnit>;
+  RandomTables<Scalar, R, Layout> random;
+  const stvk::Tables<Scalar> t = random.tables();
   std::vector<Scalar> q(R), f(R), K(R * R);
-  for (Scalar& x : q) x = static_cast<Scalar>(0.01 * uniform(rng));
+  for (Scalar& x : q) x = random.small();
   Scalar W = 0;
   for (auto _ : state) {
     Kernel::internal_force_and_stiffness(t, q.data(), f.data(), K.data(), &W);
@@ -51,26 +60,16 @@ void BM_Fused(benchmark::State& state) {
 // The batch entry on n instances (stvk::BatchStepper's evaluation), per instance.
 template <class Scalar, int R, stvk::C4Layout Layout>
 void BM_Batch(benchmark::State& state) {
-  using Sizes = stvk::TableLayout<Scalar, R>;
   using Kernel = stvk::TableKernel<Scalar, R, Layout, BenchUnit>;
   const int n = static_cast<int>(state.range(0));
-  std::mt19937 rng(2);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  const auto table = [&](long size) {
-    const long bytes = (size * static_cast<long>(sizeof(Scalar)) + 63) / 64 * 64;
-    std::unique_ptr<Scalar[], FreeDeleter> t(static_cast<Scalar*>(std::aligned_alloc(64, bytes)));
-    for (long i = 0; i < size; ++i) t[i] = static_cast<Scalar>(uniform(rng));
-    return t;
-  };
-  const auto k0 = table(Sizes::kPairsPadded), c3t = table(Sizes::kC3Size),
-             c4 = table(Kernel::kC4Size);
-  const stvk::Tables<Scalar> t{k0.get(), c3t.get(), c4.get()};
+  RandomTables<Scalar, R, Layout> random;
+  const stvk::Tables<Scalar> t = random.tables();
   std::vector<std::vector<Scalar>> q(n, std::vector<Scalar>(R)), f(n, std::vector<Scalar>(R)),
       K(n, std::vector<Scalar>(R * R));
   std::vector<const Scalar*> qp(n);
   std::vector<Scalar*> fp(n), Kp(n);
   for (int i = 0; i < n; ++i) {
-    for (Scalar& x : q[i]) x = static_cast<Scalar>(0.01 * uniform(rng));
+    for (Scalar& x : q[i]) x = random.small();
     qp[i] = q[i].data(), fp[i] = f[i].data(), Kp[i] = K[i].data();
   }
   std::vector<Scalar> W(n);
