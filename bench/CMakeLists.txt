@@ -13,11 +13,19 @@ endif()
 # bench_solve times the written-out solve of templates/solve.j2 at every r it compares (and past
 # WRITTEN_OUT_SOLVE_MAX_R, where it stops paying), rendered without a model and compiled like a
 # model's .cpp, with the kernel options.
+# The sizes it compares by default keep its build to about a minute of .ci/run; the sweep of
+# docs/performance.md is -DSTVKC_BENCH_SOLVE_SIZES="4;6;8;10;12;13;14;15;16;18;20;24;26;28" with
+# -DSTVKC_BENCH_SOLVE_SWEEP=ON (the same r for the loop versions; about 5 CPU minutes to build).
+set(STVKC_BENCH_SOLVE_SIZES 4 10 13 16 20 24 28 CACHE STRING "r of bench_solve's written-out solves")
+option(STVKC_BENCH_SOLVE_SWEEP "bench_solve times the loop solves at every r of the sweep" OFF)
+if(STVKC_BENCH_SOLVE_SWEEP)
+  target_compile_definitions(bench_solve PRIVATE STVKC_BENCH_SOLVE_SWEEP)
+endif()
 set(_stvkc_ws_dir ${CMAKE_CURRENT_BINARY_DIR}/written_solves)
 add_custom_command(
   OUTPUT ${_stvkc_ws_dir}/written_solves.cpp ${_stvkc_ws_dir}/written_solves.hpp
   COMMAND ${STVKC_PYTHON} ${PROJECT_SOURCE_DIR}/tests/render/render_solves.py -o ${_stvkc_ws_dir}
-          --sizes 4 6 8 10 12 13 14 15 16 18 20 24 26 28
+          --sizes ${STVKC_BENCH_SOLVE_SIZES}
   DEPENDS ${PROJECT_SOURCE_DIR}/tests/render/render_solves.py ${PROJECT_SOURCE_DIR}/templates/solve.j2
           ${PROJECT_SOURCE_DIR}/generator/render/stvkc_render/solve.py
   COMMENT "render_solves: templates/solve.j2 for bench_solve"

@@ -119,9 +119,14 @@ void for_sizes() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // r = 13 to 16 one by one, where an earlier LDLᵀ had a step from one r to the next; the sizes
-  // of the written-out solves (bench/CMakeLists.txt) beside them.
+  // The sweep takes r = 13 to 16 one by one, where an earlier LDLᵀ had a step from one r to the
+  // next; by default a few sizes, to keep the build short. The written-out solves of
+  // STVKC_BENCH_SOLVE_SIZES (bench/CMakeLists.txt) beside them.
+#ifdef STVKC_BENCH_SOLVE_SWEEP
   for_sizes<4, 6, 8, 10, 12, 13, 14, 15, 16, 18, 20, 24, 26, 28, 30, 40, 60>();
+#else
+  for_sizes<4, 10, 13, 16, 20, 24, 28, 30, 60>();
+#endif
   STVK_WRITTEN_SOLVE_SIZES(STVK_REGISTER_WRITTEN)
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
