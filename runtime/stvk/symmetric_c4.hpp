@@ -19,7 +19,8 @@
 //
 // Every sum has one fixed order, set by the loops and stvk::Pack's width alone (no -ffast-math);
 // the batch entry runs each instance's arithmetic exactly as a single evaluation, with the
-// instance loop inside each pair's rows so that the table streams once for all of them.
+// instance loop inside each pair's rows so that the table streams once for a group of them
+// (kBatchGroup).
 #include <cstring>
 #include <type_traits>
 #include <utility>
