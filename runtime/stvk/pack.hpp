@@ -130,39 +130,41 @@ static inline Scalar lane_sum(const Pack<Scalar>& v) {
 namespace detail {
 #if STVK_PACK_VECTOR_EXTENSION
 // Two Packs whose lanes hold segments of width w, each segment one source's partial sums, folded
-// into one Pack of segments of width w / 2 (a's, then b's), each segment's halves added.
+// into one Pack of segments of width w / 2 (a's, then b's), each segment's halves added. Packs
+// pass by reference only (no vector ABI, as everywhere in the kernels).
 template <int w, class V, int... O>
-static STVK_INLINE V fold_segments(const V& a, const V& b, std::integer_sequence<int, O...>) {
-  return __builtin_shufflevector(a, b, (O / (w / 2) * w + O % (w / 2))...) +
-         __builtin_shufflevector(a, b, (O / (w / 2) * w + w / 2 + O % (w / 2))...);
+static STVK_INLINE void fold_segments(const V& a, const V& b, V& out,
+                                      std::integer_sequence<int, O...>) {
+  out = __builtin_shufflevector(a, b, (O / (w / 2) * w + O % (w / 2))...) +
+        __builtin_shufflevector(a, b, (O / (w / 2) * w + w / 2 + O % (w / 2))...);
 }
 
 template <class Scalar, int n, int w, class V>
 static STVK_INLINE void fold_level(V* v) {
   for (int i = 0; i < n / 2; ++i) {
-    v[i] = fold_segments<w>(v[2 * i], v[2 * i + 1],
-                            std::make_integer_sequence<int, kPackSize<Scalar>>{});
+    V folded;
+    fold_segments<w>(v[2 * i], v[2 * i + 1], folded,
+                     std::make_integer_sequence<int, kPackSize<Scalar>>{});
+    v[i] = folded;
   }
   if constexpr (n > 2) fold_level<Scalar, n / 2, w / 2>(v);
 }
 #endif
 }  // namespace detail
 
-// The Pack whose lane l is lane_sum(v[l]), for kPackSize Packs v, with each sum in lane_sum's
-// order: W - 1 additions and shuffles of whole Packs for W sums, where W lane_sums take W log W.
-// v is overwritten.
+// out = the Pack whose lane l is lane_sum(v[l]), for kPackSize Packs v, with each sum in
+// lane_sum's order: W - 1 additions and shuffles of whole Packs for W sums, where W lane_sums take
+// W log W. v is overwritten.
 template <class Scalar>
-static STVK_INLINE Pack<Scalar> transposed_lane_sums(Pack<Scalar>* v) {
+static STVK_INLINE void transposed_lane_sums(Pack<Scalar>* v, Pack<Scalar>& out) {
   constexpr int kW = kPackSize<Scalar>;
 #if STVK_PACK_VECTOR_EXTENSION
   detail::fold_level<Scalar, kW, kW>(v);
-  return v[0];
+  out = v[0];
 #else
   Scalar s[kW];
   for (int l = 0; l < kW; ++l) s[l] = lane_sum<Scalar>(v[l]);
-  Pack<Scalar> out;
   std::memcpy(&out, s, sizeof out);
-  return out;
 #endif
 }
 

@@ -126,26 +126,29 @@ struct SymmetricC4 {
         // registers.
         static_for<W>([&](auto li) STVK_INLINE_LAMBDA {
           constexpr int l = li;
-          dots[l] =
-              row_ops<g, !kDiagonal, true>(row + l * kLength, first + l, c, d, qc, qd, t, acc);
+          row_ops<g, !kDiagonal, true>(row + l * kLength, first + l, c, d, qc, qd, t, acc, dots[l]);
         });
         row += W * kLength;
-        acc[g] += transposed_lane_sums<Scalar>(dots);
+        Pack sums;
+        transposed_lane_sums<Scalar>(dots, sums);
+        acc[g] += sums;
         return;
       }
       for (int b = first; b < end; ++b) {
-        dots[b - first] = row_ops<g, !kDiagonal, true>(row, b, c, d, qc, qd, t, acc);
+        row_ops<g, !kDiagonal, true>(row, b, c, d, qc, qd, t, acc, dots[b - first]);
         row += kLength;
       }
       int filled = end - first;
       if (c < first + W) {
         // The last row, b = c: its axpy with q_c belongs in the pair's own row (acc), and it
         // adds to T_acc only off the diagonal.
-        dots[filled++] = row_ops<g, false, !kDiagonal>(row, c, c, d, qc, qd, t, acc);
+        row_ops<g, false, !kDiagonal>(row, c, c, d, qc, qd, t, acc, dots[filled++]);
         row += kLength;
       }
       for (int l = filled; l < W; ++l) dots[l] = Pack{};
-      acc[g] += transposed_lane_sums<Scalar>(dots);
+      Pack sums;
+      transposed_lane_sums<Scalar>(dots, sums);
+      acc[g] += sums;
     });
     Scalar* out = t.t3 + Sizes::t3_offset(c, d);
     for (int v = 0; v < G; ++v) store(out + v * W, acc[v]);
@@ -153,13 +156,14 @@ struct SymmetricC4 {
 
   // One row b of the pair (c, d): Packs 0..g (the rest of a 64-byte line is zero).
   template <int g, bool kToBD, bool kToBC>
-  static STVK_INLINE Pack row_ops(const Scalar* row, int b, int c, int d, Scalar qc, Scalar qd,
-                                  Terms& t, Pack* acc) {
+  // Its dot product with q[0..b) goes to dot (a reference: no function passes a Pack by value).
+  static STVK_INLINE void row_ops(const Scalar* row, int b, int c, int d, Scalar qc, Scalar qd,
+                                  Terms& t, Pack* acc, Pack& dot) {
     const Scalar qb = t.q[b];
     const Scalar* below = t.q_below + Sizes::row_offset(b);
     Scalar* bd = t.t3 + Sizes::t3_offset(b, d);
     Scalar* bc = t.t3 + Sizes::t3_offset(b, c);
-    Pack dot = {};
+    dot = Pack{};
     static_for<g + 1>([&](auto vi) STVK_INLINE_LAMBDA {
       constexpr int v = vi;
       Pack x, qv;
@@ -180,7 +184,6 @@ struct SymmetricC4 {
         store(bc + v * W, y);
       }
     });
-    return dot;
   }
 
   // M4 from T, by the same rule one order lower: for j <= k, the T row (j, k) over i <= j adds
@@ -234,7 +237,9 @@ struct SymmetricC4 {
       }
       for (int l = k_end - k0; l < W; ++l) dots[l] = Pack{};
       alignas(64) Scalar sums[W];
-      store(sums, transposed_lane_sums<Scalar>(dots));
+      Pack folded;
+      transposed_lane_sums<Scalar>(dots, folded);
+      store(sums, folded);
       for (int k = k0; k < k_end; ++k) {
         if (k == j) {
           diagonal = sums[0];
