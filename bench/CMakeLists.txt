@@ -21,19 +21,8 @@ option(STVKC_BENCH_SOLVE_SWEEP "bench_solve times the loop solves at every r of 
 if(STVKC_BENCH_SOLVE_SWEEP)
   target_compile_definitions(bench_solve PRIVATE STVKC_BENCH_SOLVE_SWEEP)
 endif()
-set(_stvkc_ws_dir ${CMAKE_CURRENT_BINARY_DIR}/written_solves)
-add_custom_command(
-  OUTPUT ${_stvkc_ws_dir}/written_solves.cpp ${_stvkc_ws_dir}/written_solves.hpp
-  COMMAND ${STVKC_PYTHON} ${PROJECT_SOURCE_DIR}/tests/render/render_solves.py -o ${_stvkc_ws_dir}
-          --sizes ${STVKC_BENCH_SOLVE_SIZES}
-  DEPENDS ${PROJECT_SOURCE_DIR}/tests/render/render_solves.py ${PROJECT_SOURCE_DIR}/templates/solve.j2
-          ${PROJECT_SOURCE_DIR}/generator/render/stvkc_render/solve.py
-  COMMENT "render_solves: templates/solve.j2 for bench_solve"
-  VERBATIM)
-add_library(stvkc_bench_written_solves STATIC ${_stvkc_ws_dir}/written_solves.cpp)
-target_include_directories(stvkc_bench_written_solves PUBLIC ${_stvkc_ws_dir})
-target_link_libraries(stvkc_bench_written_solves PRIVATE stvkc::kernels)
-target_compile_options(stvkc_bench_written_solves PRIVATE ${STVKC_KERNEL_OPTIONS})
+include(${PROJECT_SOURCE_DIR}/cmake/StvkcWrittenSolves.cmake)
+stvkc_written_solves(stvkc_bench_written_solves COMMENT bench_solve SIZES ${STVKC_BENCH_SOLVE_SIZES})
 target_link_libraries(bench_solve PRIVATE stvkc_bench_written_solves)
 
 # The refinement-series tables against beam theory: a plain program, not a Google Benchmark one.

@@ -101,19 +101,9 @@ endforeach()
 target_link_libraries(stvkc_tests PRIVATE ${_stvkc_gen_models})
 # The written-out solve of templates/solve.j2 at sizes no example scene has, both scalars, compiled
 # like a model's .cpp (the kernel options, no Eigen): tests/test_written_solve.cpp.
-set(_stvkc_ws_dir ${CMAKE_CURRENT_BINARY_DIR}/written_solves)
-add_custom_command(
-  OUTPUT ${_stvkc_ws_dir}/written_solves.cpp ${_stvkc_ws_dir}/written_solves.hpp
-  COMMAND ${STVKC_PYTHON} ${PROJECT_SOURCE_DIR}/tests/render/render_solves.py -o ${_stvkc_ws_dir}
-          --sizes 1 2 3 4 5 7 10 13 16 20 24
-  DEPENDS ${PROJECT_SOURCE_DIR}/tests/render/render_solves.py ${PROJECT_SOURCE_DIR}/templates/solve.j2
-          ${PROJECT_SOURCE_DIR}/generator/render/stvkc_render/solve.py
-  COMMENT "render_solves: templates/solve.j2 for stvkc_tests"
-  VERBATIM)
-add_library(stvkc_test_written_solves STATIC ${_stvkc_ws_dir}/written_solves.cpp)
-target_include_directories(stvkc_test_written_solves PUBLIC ${_stvkc_ws_dir})
-target_link_libraries(stvkc_test_written_solves PRIVATE stvkc::kernels)
-target_compile_options(stvkc_test_written_solves PRIVATE ${STVKC_KERNEL_OPTIONS} -Werror)
+include(${PROJECT_SOURCE_DIR}/cmake/StvkcWrittenSolves.cmake)
+stvkc_written_solves(stvkc_test_written_solves COMMENT stvkc_tests SIZES 1 2 3 4 5 7 10 13 16 20 24)
+target_compile_options(stvkc_test_written_solves PRIVATE -Werror)
 target_link_libraries(stvkc_tests PRIVATE stvkc_test_written_solves)
 # find_package(stvkc) + stvk_add_model from an install, with examples/embed.
 add_test(NAME embed_example

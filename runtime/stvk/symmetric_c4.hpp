@@ -94,10 +94,10 @@ struct SymmetricC4 {
   static STVK_INLINE void load(Pack& p, const Scalar* from) { std::memcpy(&p, from, sizeof p); }
   static STVK_INLINE void store(Scalar* to, const Pack& p) { std::memcpy(to, &p, sizeof p); }
 
-  // q zero-padded, q with its lanes >= j zeroed for every j (the dot products take only the
+  // The instance's q, q with its lanes >= j zeroed for every j (the dot products take only the
   // smaller indices), and M4's rows zeroed (they are summed in place).
   static void prepare(const Scalar* q, Terms& t) {
-    for (int i = 0; i < Sizes::row_length(R - 1); ++i) t.q[i] = i < R ? q[i] : Scalar(0);
+    t.q = q;
     for (int j = 0; j < R; ++j) {
       Scalar* row = t.q_below + Sizes::row_offset(j);
       for (int i = 0; i < Sizes::row_length(j); ++i) row[i] = i < j ? q[i] : Scalar(0);

@@ -95,8 +95,8 @@ struct SymmetricTerms : PairTerms<Scalar, R> {
   using Sizes = TableLayout<Scalar, R>;
   alignas(64) Scalar t3[Sizes::kT3Size];
   alignas(64) Scalar m4_rows[Sizes::kRowsSize];
-  alignas(64) Scalar q_below[Sizes::kRowsSize];    // row j: q_i for i < j, else 0
-  alignas(64) Scalar q[Sizes::row_length(R - 1)];  // zero-padded
+  alignas(64) Scalar q_below[Sizes::kRowsSize];  // row j: q_i for i < j, else 0
+  const Scalar* q = nullptr;                     // the instance's q, read as scalars only
 };
 
 // What stvk::TableKernel keeps per evaluation for a layout (a generated model's BatchScratch).

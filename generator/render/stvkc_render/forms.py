@@ -40,6 +40,11 @@ C4_LAYOUTS = ("auto", "full", "packed_triangle", "symmetric")
 CACHE_LINE = 64
 
 
+def pair_index(i, j):
+    """p(i, j) of the pair i <= j."""
+    return j * (j + 1) // 2 + i
+
+
 def pair_list(r):
     return [(i, j) for j in range(r) for i in range(j + 1)]
 
@@ -153,13 +158,12 @@ def symmetric_c4_rows(model, block, lit):
     """The distinct C4_abcd, a <= b <= c <= d: for each pair (c, d) in order of c, then d, the
     rows b = 0..c over a = 0..b, zero-padded to whole cache lines (stvk/table_layout.hpp). The
     entry of a quadruple is the pair table's at (a, b), (c, d)."""
-    pair = lambda i, j: j * (j + 1) // 2 + i
     rows = []
     for c in range(model.r):
         for d in range(c, model.r):
-            cd = pair(c, d)
+            cd = pair_index(c, d)
             for b in range(c + 1):
-                row = [lit(model.C4[packed_index(pair(a, b), cd)]) for a in range(b + 1)]
+                row = [lit(model.C4[packed_index(pair_index(a, b), cd)]) for a in range(b + 1)]
                 rows.append(row + [lit(0.0)] * (row_length(b, block) - (b + 1)))
     return rows
 
