@@ -147,15 +147,26 @@ TEST_P(HostileFiles, RefusedWithWhatItIs) {
   std::string as;
   if (!testing_fs::make_hostile(target, hostile.kind, slurp(target), reader.limit)) {
     // Root reads a mode-000 file: the command runs as nobody instead, who cannot (the folder
-    // opened to all, so nobody can write the outputs). The renderer's Python may live where
-    // nobody cannot reach it (a pyenv under /root), so its readers are skipped then.
-    const bool render = std::string_view(reader.label).starts_with("render");
-    if (hostile.kind != Hostile::Unreadable || ::geteuid() != 0 || render ||
-        std::system("command -v setpriv >/dev/null") != 0)
-      GTEST_SKIP() << hostile.label << " cannot be made here (as root, a mode-000 file is "
-                   << "readable, and the renderer may not run as nobody)";
+    // opened to all, so nobody can write the outputs). setup.sh installs setpriv (util-linux) and
+    // Debian's python3-jinja2, so this runs on every machine the suite runs on as root.
+    ASSERT_EQ(hostile.kind, Hostile::Unreadable) << hostile.label << " could not be made";
+    ASSERT_EQ(::geteuid(), 0u) << "a mode-000 file is readable to a user who is not root";
+    ASSERT_EQ(std::system("command -v setpriv >/dev/null"), 0) << "setpriv: run scripts/setup.sh";
     fs::permissions(dir_, fs::perms::all);
     as = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
+    if (std::string_view(reader.label).starts_with("render")) {
+      // The renderer's Python and sources may be where nobody cannot reach them (a pyenv or a
+      // clone under /root): nobody runs Debian's python3 on a copy of the renderer's tree.
+      ASSERT_EQ(std::system("/usr/bin/python3 -c 'import jinja2' 2>/dev/null"), 0)
+          << "Debian's python3 has no Jinja2: run scripts/setup.sh";
+      const fs::path src = dir_ / "src";
+      fs::create_directories(src);
+      for (const char* part : {"generator", "templates", "schema"})
+        if (fs::exists(fs::path(STVKC_SOURCE_DIR) / part))
+          fs::copy(fs::path(STVKC_SOURCE_DIR) / part, src / part, fs::copy_options::recursive);
+      as = fmt::format("env STVKC_PYTHON=/usr/bin/python3 STVKC_RENDER_SCRIPT='{}' {}",
+                       (src / "generator" / "render").string(), as);
+    }
   }
   const auto [status, output] = stvkc(reader.command, as);
   SCOPED_TRACE(

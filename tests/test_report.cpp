@@ -77,13 +77,17 @@ TEST(Report, SmallSceneTableIsCompleteFiniteAndConsistent) {
          "acceleration = [0.0, -9.81]\n[[loads]]\nkind = \"traction\"\ngroup = \"tip\"\n"
          "traction = [0.0, -2000.0]\nend = 0.1\n[integrator]\ndt = 0.002\nsteps = 150\n"
          "[basis]\nlinear_modes = 4\nsize = 8\n";
-  const std::string cmd = std::string(STVKC_BINARY_DIR "/stvkc report ") +
-                          (dir / "scene.toml").string() + " --sizes 3,8 --bases lma,md -o " +
-                          (dir / "out").string() + " --quiet --projection-steps 20 > " +
-                          (dir / "stdout.txt").string() + " 2> " + (dir / "stderr.txt").string();
+  // Run as the README's demo is typed: from a working directory of its own, with a relative -o
+  // (here with a space, a quote and non-ASCII letters in it); gnuplot once failed on exactly that.
+  fs::create_directories(dir / "work");
+  const fs::path out = dir / "it's out ü";
+  const std::string cmd = std::string("cd '") + (dir / "work").string() + "' && " +
+                          STVKC_BINARY_DIR "/stvkc report ../scene.toml --sizes 3,8 --bases lma,md "
+                          "-o \"../it's out ü\" --quiet --projection-steps 20 > ../stdout.txt "
+                          "2> ../stderr.txt";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << std::ifstream(dir / "stderr.txt").rdbuf();
 
-  const auto rows = read_csv(dir / "out" / "report.csv");
+  const auto rows = read_csv(out / "report.csv");
   // The full space, then generated, reference evaluator and projection per basis and size.
   ASSERT_EQ(rows.size(), 1u + 2 * 2 * 3);
   EXPECT_EQ(rows[0].at("method"), "full space");
@@ -119,7 +123,7 @@ TEST(Report, SmallSceneTableIsCompleteFiniteAndConsistent) {
   EXPECT_LT(generated_error["md"][8], generated_error["md"][3]);
   for (const char* f : {"report.md", "error_vs_time.png", "error_vs_time.svg", "tracked_vertex.png",
                         "tracked_vertex.svg", "animation.gif"})
-    EXPECT_GT(fs::file_size(dir / "out" / f), 100u) << f;
+    EXPECT_GT(fs::file_size(out / f), 100u) << f;
   fs::remove_all(dir);
 }
 

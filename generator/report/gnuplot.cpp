@@ -6,8 +6,11 @@
 namespace stvkc {
 
 void run_gnuplot(const std::filesystem::path& script) {
+  // The script names its data and outputs relative to its own folder, so gnuplot runs there; the
+  // script itself is then given by an absolute path (a relative one would be resolved twice).
+  const std::filesystem::path where = std::filesystem::absolute(script);
   const ProcessResult r = run_process(
-      {"gnuplot", "-e", "cd " + gnuplot_quoted(script.parent_path().string()), script.string()});
+      {"gnuplot", "-e", "cd " + gnuplot_quoted(where.parent_path().string()), where.string()});
   if (r.exit_code != 0) fail("gnuplot failed on {}:\n{}", script.filename().string(), r.err);
 }
 
