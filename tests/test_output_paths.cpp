@@ -65,13 +65,12 @@ class OutputPaths : public ::testing::Test {
 
   // `stvkc args` run from dir_/"work dir"; the scene is "../scene dir/scene.toml" from there.
   void run(const std::string& args) const {
-    const std::string cmd = fmt::format("cd {} && {} {} >{} 2>{}", sh((dir_ / "work dir").string()),
-                                        sh(kBinary), args, sh((dir_ / "stdout.txt").string()),
-                                        sh((dir_ / "stderr.txt").string()));
+    const std::string cmd =
+        fmt::format("cd {} && {} {} >{} 2>{}", sh((dir_ / "work dir").string()), sh(kBinary), args,
+                    sh((dir_ / "stdout.txt").string()), sh((dir_ / "stderr.txt").string()));
     const int status = std::system(cmd.c_str());
-    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
-        << cmd << "\n"
-        << read_text(dir_ / "stderr.txt");
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd << "\n"
+                                                               << read_text(dir_ / "stderr.txt");
   }
   static std::string scene() { return sh("../scene dir/scene.toml"); }
   // The same output named both ways: relative to the working directory, and absolute.

@@ -82,7 +82,8 @@ TEST(Report, SmallSceneTableIsCompleteFiniteAndConsistent) {
   fs::create_directories(dir / "work");
   const fs::path out = dir / "it's out ü";
   const std::string cmd = std::string("cd '") + (dir / "work").string() + "' && " +
-                          STVKC_BINARY_DIR "/stvkc report ../scene.toml --sizes 3,8 --bases lma,md "
+                          STVKC_BINARY_DIR
+                          "/stvkc report ../scene.toml --sizes 3,8 --bases lma,md "
                           "-o \"../it's out ü\" --quiet --projection-steps 20 > ../stdout.txt "
                           "2> ../stderr.txt";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << std::ifstream(dir / "stderr.txt").rdbuf();
