@@ -10,10 +10,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . scripts/lib/jinja_python.sh test_sanitizers
-exclude=()
+# low_memory never runs here: ASan reserves terabytes of shadow address space, which its
+# `ulimit -v` forbids.
+exclude=(-E '^low_memory$')
 case "${1:-}" in
   "") ;;
-  --ci) exclude=(-E '^(render_compile|embed_example|interactive_app)$') ;;
+  --ci) exclude=(-E '^(low_memory|render_compile|embed_example|interactive_app)$') ;;
   *) echo "usage: scripts/test_sanitizers.sh [--ci]" >&2; exit 2 ;;
 esac
 jobs="${JOBS:-$(nproc)}"

@@ -28,6 +28,10 @@ target_link_libraries(stvkc_model_check PRIVATE stvkc_core)
 add_test(NAME model_contract
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/model_contract/check_contract.py
                  --cxx-reader $<TARGET_FILE:stvkc_model_check>)
+# generate and report in 2 GB of address space (ulimit -v), as in a small container.
+add_test(NAME low_memory
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/low_memory/run_low_memory.sh $<TARGET_FILE:stvkc>
+                 ${PROJECT_SOURCE_DIR})
 find_program(STVKC_GXX NAMES g++)
 find_program(STVKC_CLANGXX NAMES clang++)
 set(_stvkc_compilers)

@@ -9,6 +9,7 @@ SETTING = "STVKC_MAX_INPUT_BYTES"
 MAX_MODEL_HEADER_BYTES = 64 << 20  # as kMaxModelHeaderBytes
 MAX_MODEL_PAYLOAD_BYTES = 8 << 30  # as kMaxModelPayloadBytes
 MAX_SCENE_BYTES = 16 << 20  # as kMaxSceneBytes
+_CHUNK_BYTES = 1 << 20
 
 
 class InputFileError(Exception):
@@ -70,10 +71,16 @@ def read(path, what, fix, default_limit):
         kind = _kind(os.fstat(f.fileno()).st_mode)
         if kind:
             raise InputFileError(f"{path}: is {kind}, not a {what}; {fix}")
+        # In chunks, never one read of cap + 1: Python reserves the whole buffer up front, so an
+        # 8 GiB cap failed a 10 KB model under `ulimit -v 6000000`. A file that grew past its stat
+        # size is still caught, one chunk past the cap.
+        chunks, total = [], 0
         try:
-            data = f.read(cap + 1)
+            while chunk := f.read(min(_CHUNK_BYTES, cap + 1 - total)):
+                chunks.append(chunk)
+                total += len(chunk)
+                if total > cap:
+                    raise too_big(total)
         except OSError as e:
             raise InputFileError(f"{path}: cannot read the {what} ({e.strerror})") from None
-    if len(data) > cap:
-        raise too_big(len(data))
-    return data
+    return b"".join(chunks)
