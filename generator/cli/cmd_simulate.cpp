@@ -67,20 +67,15 @@ int cmd_simulate(const SimulateArgs& a) {
     const ReducedSimStats s = simulate_reduced(m, on_step, true, progress);
     fmt::print(stderr,
                "simulate (reduced, r = {}): {} steps, {} fallback solves, {:.3f} s, {:.2f} "
-               "us/step (reference evaluator); wrote {}\n",
+               "us/step (reference evaluator){}\n",
                m.r, s.steps, s.fallbacks, s.seconds, s.steps ? 1e6 * s.seconds / s.steps : 0.0,
-               a.out);
-    if (s.diverged) {
-      // Kept on purpose: the trajectory up to the divergence is what shows where it went wrong.
-      csv.commit();
-      if (vtk) vtk->finish();
-      fmt::print(stderr,
-                 "stvkc simulate: error: the reduced model diverged at step {} (t = {} "
-                 "s); the trajectory stops at the last good state: reduce dt or the load, or "
-                 "raise basis.size\n",
-                 s.diverged_at, s.diverged_at * m.integrator.dt);
-      return 1;
-    }
+               s.diverged ? "" : "; wrote " + a.out);
+    // A failed run writes nothing: an earlier trajectory at -o stays whole (docs/commands.md).
+    if (s.diverged)
+      fail(
+          "{}: the reduced model diverged at step {} (t = {} s), so {} was not written: reduce "
+          "dt or the load, or raise basis.size",
+          p.scene.file.string(), s.diverged_at, s.diverged_at * m.integrator.dt, a.out);
   }
   csv.commit();
   if (vtk) vtk->finish();

@@ -5,6 +5,7 @@
 // is interrupted, leaves the earlier output untouched and no partial file under its name.
 #include <cstdio>
 #include <filesystem>
+#include <initializer_list>
 #include <string>
 #include <string_view>
 
@@ -13,7 +14,8 @@ namespace stvkc {
 class AtomicFile {
  public:
   // Creates the temporary now, so an unwritable target is an error before any work; `what`
-  // names the file in messages ("CSV", "model header").
+  // names the file in messages ("CSV", "model header"). A target that is a device, a FIFO, a
+  // socket or an input this process has read is refused, here and again at commit().
   explicit AtomicFile(std::filesystem::path target, std::string what = "file");
   AtomicFile(AtomicFile&& other) noexcept;
   AtomicFile& operator=(AtomicFile&&) = delete;
@@ -34,8 +36,14 @@ class AtomicFile {
   std::filesystem::path target_, temp_;
   std::string what_;
   std::FILE* file_ = nullptr;
+  int slot_ = -1;  // in the registry of temporaries a signal removes (common/temporaries.hpp)
   bool committed_ = false;
 };
+
+// Commits the files one after the other under an exclusive lock on each one's folder, so that two
+// processes writing the same set (a model's .json and .bin) cannot interleave: each set lands
+// whole, the later one last.
+void commit_together(std::initializer_list<AtomicFile*> files);
 
 // The whole of `bytes` as `target`, atomically.
 void write_file_atomically(const std::filesystem::path& target, std::string_view bytes,

@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "common/error.hpp"
+#include "common/inputs_read.hpp"
 #include "common/work_limits.hpp"
 
 namespace stvkc {
@@ -89,6 +90,7 @@ std::string read_input_file(const InputFile& in) {
     fail("{}: cannot open the {} ({}); check its permissions", name, in.what, std::strerror(errno));
   if (::fstat(fd.fd, &st) != 0 || !S_ISREG(st.st_mode))
     fail("{}: is {}, not a {}; {}", name, kind_of(st.st_mode), in.what, in.fix);
+  note_input(st, name);
   std::string text(static_cast<size_t>(st.st_size), '\0');
   size_t got = 0;
   for (;;) {

@@ -167,13 +167,13 @@ void write_model(const ReducedModel& m, const std::filesystem::path& header) {
   }
   // Both written in full before either is renamed into place, the payload first: a failure
   // leaves the earlier model whole, and a reader never meets a new header with an old payload.
+  // Under the folder's lock, so two precomputes into one name end with one run's pair.
   AtomicFile bin(payload, "model payload"), out(header, "model header");
   bin.write(w.bytes());
   out.write(seal_model_header(j.dump(2) + '\n'));
   bin.close();
   out.close();
-  bin.commit();
-  out.commit();
+  commit_together({&bin, &out});
 }
 
 namespace {

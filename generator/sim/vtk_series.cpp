@@ -78,6 +78,28 @@ void VtkSeries::finish() {
   for (AtomicFile& frame : pending_) frame.commit();
   pending_.clear();
   index.commit();
+  remove_stale_frames();
+}
+
+// An earlier, longer run into the same folder left frames past this run's last: they are of
+// the same name pattern and no index lists them, so ParaView's file-series reader would mix them
+// in. Only this series' own pattern (<stem>_NNNNNN.vtu) is touched, never other files.
+void VtkSeries::remove_stale_frames() const {
+  std::error_code ec;
+  const std::string prefix = stem_ + "_";
+  for (const auto& entry : std::filesystem::directory_iterator(dir_, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (!name.starts_with(prefix) || !name.ends_with(".vtu")) continue;
+    const std::string_view number =
+        std::string_view(name).substr(prefix.size(), name.size() - prefix.size() - 4);
+    if (number.size() < 6 || number.size() > 9 ||
+        number.find_first_not_of("0123456789") != std::string_view::npos)
+      continue;
+    if (std::stoul(std::string(number)) >= frames_.size()) {
+      std::error_code removed;
+      std::filesystem::remove(entry.path(), removed);
+    }
+  }
 }
 
 }  // namespace stvkc

@@ -16,9 +16,12 @@ class VtkSeries {
  public:
   VtkSeries(std::filesystem::path dir, std::string stem, const Mesh& mesh);
   void write(double time, const Eigen::VectorXd& u);
-  void finish();  // puts the frames and the .pvd in place; without it nothing is written
+  // Puts the frames and the .pvd in place, and removes the frames of an earlier, longer series of
+  // the same name in the folder; without it nothing is written.
+  void finish();
 
  private:
+  void remove_stale_frames() const;
   std::filesystem::path dir_;
   std::string stem_;
   const Mesh& mesh_;
