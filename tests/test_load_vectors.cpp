@@ -161,7 +161,7 @@ TEST(LoadVectors, LoadDerivativesSolveTheModalDerivativeEquationWithTheirWeight)
   forces << fem.dofs().restrict(p.loads[1].force), fem.dofs().restrict(p.loads[2].force);
   const LoadVectors lv = static_load_vectors(K0, M, forces, "scene");
   const Eigen::MatrixXd D =
-      weighted_load_derivatives(fem, K0, modes.vectors, modes.eigenvalues, lv.vectors);
+      weighted_load_derivatives(fem, K0, M, modes.vectors, modes.eigenvalues, lv.vectors);
   ASSERT_EQ(D.cols(), 6);
   const double l1 = modes.eigenvalues[0];
   for (int l = 0; l < 2; ++l)
@@ -172,7 +172,12 @@ TEST(LoadVectors, LoadDerivativesSolveTheModalDerivativeEquationWithTheirWeight)
       // (∂K/∂u)[ψ_i] s is column p(0, 1) of the pair derivatives.
       const Eigen::VectorXd rhs = -fem.dofs().restrict(stiffness_derivatives(fem, pair).col(1));
       const double weight = l1 * l1 / (modes.eigenvalues[i] * s.dot(K0 * s));
-      const Eigen::VectorXd residual = K0 * (D.col(l * 3 + i) / weight) - rhs;
+      // The candidate is the weight times the solution at unit mass norm.
+      const Eigen::VectorXd d = D.col(l * 3 + i);
+      EXPECT_NEAR(std::sqrt(d.dot(M * d)), weight, 1e-12 * weight)
+          << "load " << l << ", mode " << i;
+      const Eigen::VectorXd Kd = K0 * d;
+      const Eigen::VectorXd residual = Kd * (rhs.norm() / Kd.norm()) - rhs;
       EXPECT_LT(residual.norm(), 1e-9 * rhs.norm()) << "load " << l << ", mode " << i;
     }
 }

@@ -6,11 +6,15 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <Eigen/SVD>
 #include <numbers>
 #include <string>
 #include <vector>
 
+#include "basis/build_basis.hpp"
+#include "basis/mass_pca.hpp"
+#include "basis/modal_derivatives.hpp"
 #include "basis/modes.hpp"
 #include "common/error.hpp"
 #include "fem/stvk_fem.hpp"
@@ -207,6 +211,78 @@ TEST(ModesScale, ModesThatAreNotMassOrthonormalAreAnError) {
   const std::string e = error_of(s, twice);
   EXPECT_NE(e.find("modes 0 and 3 of 4 are not mass-orthonormal"), std::string::npos) << e;
 }
+
+// The modes-and-derivatives basis as build_basis forms it (modes, their derivatives, the
+// eigenvalue weights, mass-PCA), and the linear static error of the subspace under gravity.
+struct MdBasis {
+  Eigen::MatrixXd U;
+  double static_error = 0;
+};
+MdBasis md_basis(const Bar& bar, const Material& mat, double gravity) {
+  MdBasis b;
+  auto run = [&](const auto& fem) {
+    const SparseMatrix K0 = fem.rest_stiffness(), M = fem.mass();
+    const SparseLdlt ldlt(K0);
+    const Modes m = linear_modes(K0, M, 5, &ldlt);
+    const Eigen::MatrixXd D = modal_derivatives(fem, K0, m.vectors, &ldlt);
+    b.U = mass_pca(weighted_modes_and_derivatives(m.vectors, m.eigenvalues, D, M), M, 8, "basis");
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(K0.rows());
+    for (Eigen::Index i = 1; i < g.size(); i += bar.mesh.dim) g[i] = -gravity;
+    const Eigen::VectorXd f = M * g, u = ldlt.solve(f);
+    const Eigen::MatrixXd Kr = b.U.transpose() * (K0 * b.U);
+    const Eigen::VectorXd u_red = b.U * Kr.ldlt().solve(b.U.transpose() * f);
+    b.static_error = (u_red - u).norm() / u.norm();
+  };
+  if (bar.mesh.dim == 3)
+    run(StvkFem<3>(bar.mesh, mat, bar.fixed));
+  else
+    run(StvkFem<2>(bar.mesh, mat, bar.fixed));
+  return b;
+}
+
+// sin of the largest principal angle between the column spaces of A and B (Euclidean), as the
+// norm of B's orthonormal basis less its projection on A's: accurate to round-off, where
+// sqrt(1 − cos²) cannot resolve an angle below about 1e-8.
+double span_sine(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
+  const auto orth = [](const Eigen::MatrixXd& X) {
+    return Eigen::MatrixXd(Eigen::HouseholderQR<Eigen::MatrixXd>(X).householderQ() *
+                           Eigen::MatrixXd::Identity(X.rows(), X.cols()));
+  };
+  const Eigen::MatrixXd QA = orth(A), QB = orth(B);
+  const Eigen::MatrixXd rest = QB - QA * (QA.transpose() * QB);
+  return Eigen::JacobiSVD<Eigen::MatrixXd>(rest).singularValues()(0);
+}
+
+// Issue 27: the basis is the same span whatever the units of mass and length. Before each
+// candidate was scaled to unit mass norm, a derivative (∝ ψ²) and a mode (∝ ψ ∝ 1/√(ρ L³)) had a
+// balance that moved with the units: the md static error of a cantilever was 7.3e-3, 1.5e-3 and
+// 4.1e-4 at densities 1e-3, 1e3 and 1e9, and a 1 mm steel bar's 1.5e-2 against 4.0e-3 at 1 m.
+class BasisUnits : public ModesScale {};
+TEST_P(BasisUnits, DensityAndLengthUnitsChangeNoBasis) {
+  const double E = 1e7, rho = 1000.0, g = 9.81;
+  const MdBasis ref = md_basis(bar(1.0), material(E, rho), g);
+  struct Case {
+    const char* name;
+    double length, E, density, gravity;
+  };
+  // Millimetres: lengths × 1e3, E in N/mm² (× 1e-6), density in t/mm³ (× 1e-12), g in mm/s².
+  for (const Case& c :
+       {Case{"density x 1e-6", 1.0, E, rho * 1e-6, g}, Case{"density x 1e6", 1.0, E, rho * 1e6, g},
+        Case{"millimetres", 1e3, E * 1e-6, rho * 1e-12, g * 1e3}}) {
+    const MdBasis other = md_basis(bar(c.length), material(c.E, c.density), c.gravity);
+    const double sine = span_sine(ref.U, other.U);
+    const double error_change = std::abs(other.static_error - ref.static_error) / ref.static_error;
+    fmt::print(
+        "{}D {}: sin of the largest principal angle {:.2g}; static error {:.6g} (1 m: "
+        "{:.6g})\n",
+        GetParam(), c.name, sine, other.static_error, ref.static_error);
+    EXPECT_LT(sine, 1e-8) << c.name;
+    EXPECT_LT(error_change, 1e-6) << c.name;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Dims, BasisUnits, ::testing::Values(3, 2),
+                         [](const auto& info) { return fmt::format("d{}", info.param); });
 
 }  // namespace
 }  // namespace stvkc

@@ -55,7 +55,7 @@ Eigen::MatrixXd basis(const StvkFem<3>& fem, Kind kind, int r) {
   const Modes modes = linear_modes(K0, M, kind == Kind::Modes ? r : 5);
   if (kind == Kind::Modes) return modes.vectors;
   const Eigen::MatrixXd D = modal_derivatives(fem, K0, modes.vectors);
-  return mass_pca(weighted_modes_and_derivatives(modes.vectors, modes.eigenvalues, D), M, r,
+  return mass_pca(weighted_modes_and_derivatives(modes.vectors, modes.eigenvalues, D, M), M, r,
                   "3D basis");
 }
 

@@ -15,14 +15,15 @@ namespace stvkc {
 
 Eigen::MatrixXd weighted_modes_and_derivatives(const Eigen::MatrixXd& modes,
                                                const Eigen::VectorXd& lambda,
-                                               const Eigen::MatrixXd& derivatives) {
+                                               const Eigen::MatrixXd& derivatives,
+                                               const SparseMatrix& M) {
   const int k = static_cast<int>(modes.cols());
   Eigen::MatrixXd X(modes.rows(), k + derivatives.cols());
   for (int i = 0; i < k; ++i) X.col(i) = (lambda[0] / lambda[i]) * modes.col(i);
   for (int j = 0; j < k && derivatives.cols() > 0; ++j)
     for (int i = 0; i <= j; ++i)
-      X.col(k + pair_index(i, j)) =
-          (lambda[0] * lambda[0] / (lambda[i] * lambda[j])) * derivatives.col(pair_index(i, j));
+      X.col(k + pair_index(i, j)) = (lambda[0] * lambda[0] / (lambda[i] * lambda[j])) *
+                                    mass_normalized(derivatives.col(pair_index(i, j)), M);
   return X;
 }
 
@@ -72,7 +73,7 @@ Basis build_basis(const Problem& p, const BasisOptions& options) {
   if (spec.modal_derivatives) derivatives = modal_derivatives(fem, K0, modes.vectors, K0_ldlt);
   progress.update(2);
   const Eigen::MatrixXd X =
-      weighted_modes_and_derivatives(modes.vectors, modes.eigenvalues, derivatives);
+      weighted_modes_and_derivatives(modes.vectors, modes.eigenvalues, derivatives, M);
   const std::string what = scene_name + ": [basis]";
   if (spec.load_vectors) {
     Eigen::MatrixXd forces(fem.num_free(), num_loads);
@@ -80,8 +81,8 @@ Basis build_basis(const Problem& p, const BasisOptions& options) {
     const LoadVectors lv = static_load_vectors(K0, M, forces, scene_name, K0_ldlt);
     for (const std::string& n : lv.notes) fmt::print(stderr, "stvkc: warning: {}\n", n);
     if (spec.modal_derivatives) {
-      const Eigen::MatrixXd D =
-          weighted_load_derivatives(fem, K0, modes.vectors, modes.eigenvalues, lv.vectors, K0_ldlt);
+      const Eigen::MatrixXd D = weighted_load_derivatives(fem, K0, M, modes.vectors,
+                                                          modes.eigenvalues, lv.vectors, K0_ldlt);
       Eigen::MatrixXd candidates(X.rows(), X.cols() + D.cols());
       candidates << X, D;
       b.U = basis_with_load_vectors(lv.vectors, candidates, M, spec.size, what);

@@ -21,9 +21,14 @@ struct BasisOptions {
 Basis build_basis(const Problem& problem, const BasisOptions& options = {});
 
 // Barbič-James weighting before mass-PCA: mode i by λ_1/λ_i, derivative (i, j) by λ_1²/(λ_i λ_j),
-// so that low-frequency content dominates the principal directions.
+// so that low-frequency content dominates the principal directions. Every candidate has unit mass
+// norm before its weight (the modes are M-normalized; each derivative is scaled to it): a
+// derivative scales as ψ² while a mode scales as ψ ~ 1/√(ρ L³), so unscaled, the weights' balance
+// and the mass-PCA's choice moved with the units of density and length (issue 27: the `md` static
+// error of one cantilever was 7.3e-3, 1.5e-3 and 4.1e-4 at densities 1e-3, 1e3 and 1e9).
 Eigen::MatrixXd weighted_modes_and_derivatives(const Eigen::MatrixXd& modes,
                                                const Eigen::VectorXd& eigenvalues,
-                                               const Eigen::MatrixXd& derivatives);
+                                               const Eigen::MatrixXd& derivatives,
+                                               const SparseMatrix& M);
 
 }  // namespace stvkc

@@ -65,7 +65,7 @@ LoadVectors static_load_vectors(const SparseMatrix& K0, const SparseMatrix& M,
 }
 
 Eigen::MatrixXd weighted_load_derivatives(const Fem& fem, const SparseMatrix& K0,
-                                          const Eigen::MatrixXd& modes,
+                                          const SparseMatrix& M, const Eigen::MatrixXd& modes,
                                           const Eigen::VectorXd& lambda, const Eigen::MatrixXd& L,
                                           const SparseLdlt* K0_ldlt) {
   const int k = static_cast<int>(modes.cols()), nl = static_cast<int>(L.cols());
@@ -79,8 +79,8 @@ Eigen::MatrixXd weighted_load_derivatives(const Fem& fem, const SparseMatrix& K0
   for (int l = 0; l < nl; ++l) {
     const double lambda_s = L.col(l).dot(K0 * L.col(l));
     for (int i = 0; i < k; ++i)
-      out.col(l * k + i) =
-          (lambda[0] * lambda[0] / (lambda[i] * lambda_s)) * D.col(pair_index(i, k + l));
+      out.col(l * k + i) = (lambda[0] * lambda[0] / (lambda[i] * lambda_s)) *
+                           mass_normalized(D.col(pair_index(i, k + l)), M);
   }
   return out;
 }

@@ -28,10 +28,11 @@ LoadVectors static_load_vectors(const SparseMatrix& K0, const SparseMatrix& M,
 
 // With modal derivatives: the derivatives of the k linear modes along each load vector s,
 // K0 Φ_is = −(∂K/∂u)[ψ_i] s, weighted as the modes' own pairs are with s counted as a mode whose
-// eigenvalue is its Rayleigh quotient λ_s = sᵀ K0 s (s is M-normalized): λ1² / (λ_i λ_s).
-// free DOFs × k·cols(L), load-major.
+// eigenvalue is its Rayleigh quotient λ_s = sᵀ K0 s (s is M-normalized): λ1² / (λ_i λ_s), each
+// scaled to unit mass norm first as weighted_modes_and_derivatives does (so the units of density
+// and length do not move the basis). free DOFs × k·cols(L), load-major.
 Eigen::MatrixXd weighted_load_derivatives(const Fem& fem, const SparseMatrix& K0,
-                                          const Eigen::MatrixXd& modes,
+                                          const SparseMatrix& M, const Eigen::MatrixXd& modes,
                                           const Eigen::VectorXd& eigenvalues,
                                           const Eigen::MatrixXd& L,
                                           const SparseLdlt* K0_ldlt = nullptr);

@@ -8,6 +8,11 @@
 
 namespace stvkc {
 
+Eigen::VectorXd mass_normalized(const Eigen::VectorXd& v, const SparseMatrix& M) {
+  const double norm = std::sqrt(std::max(0.0, v.dot(M * v)));
+  return norm > 0 ? Eigen::VectorXd(v / norm) : v;
+}
+
 void fix_signs(Eigen::MatrixXd& U) {
   for (Eigen::Index i = 0; i < U.cols(); ++i) {
     Eigen::Index k = 0;

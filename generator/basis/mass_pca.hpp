@@ -16,6 +16,9 @@ Eigen::MatrixXd mass_pca(const Eigen::MatrixXd& X, const SparseMatrix& M, int si
 // level); throws Error naming `what` when a column is dependent on the ones before it.
 void mass_orthonormalize(Eigen::MatrixXd& U, const SparseMatrix& M, const std::string& what);
 
+// `v` scaled to unit mass norm (a zero vector stays zero).
+Eigen::VectorXd mass_normalized(const Eigen::VectorXd& v, const SparseMatrix& M);
+
 // Makes each column's largest-magnitude entry positive, so that the basis is deterministic.
 void fix_signs(Eigen::MatrixXd& U);
 
