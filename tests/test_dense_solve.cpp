@@ -53,17 +53,18 @@ TEST(DenseSpdSolve, SmallSizesMatchEigenLlt) {
   }
 }
 
-// Every size of the written-out LDLᵀ from 2 (g++ 12 warns, -Warray-bounds, inside Eigen's LDLT
-// of a 1 × 1 matrix; r = 1 is compared with LLT above) against Eigen's pivoted LDLᵀ, on B Bᵀ + r I:
-// its condition is below |B|_F² / r + 1, about r / 3 + 1 (at most 8 here), and both solves are
-// backward stable, so they agree to that times a few hundred roundings, far inside 1e-12.
+// Every size of the written-out LDLᵀ from 2 (r = 1 is compared with LLT above) against Eigen's
+// pivoted LDLᵀ, on B Bᵀ + r I: its condition is below |B|_F² / r + 1, about r / 3 + 1 (at most 8
+// here), and both solves are backward stable, so they agree to that times a few hundred
+// roundings, far inside 1e-12. The reference is Eigen's dynamic-size LDLᵀ: one instantiation
+// rather than one unrolled per size, which made this file take minutes to compile under ASan.
 template <int R>
 void expect_matches_eigen_ldlt() {
   using Vector = Eigen::Matrix<double, R, 1>;
   for (unsigned seed = 1; seed <= 3; ++seed) {
     const auto A = spd_matrix<R>(seed, double(R));
     const Vector b = Vector::Random();
-    const Vector expect = A.ldlt().solve(b);
+    const Vector expect = Eigen::MatrixXd(A).ldlt().solve(Eigen::VectorXd(b));
     stvk::detail::SmallLdlt<double, R> ldlt;
     ASSERT_TRUE(ldlt.factor(A));
     Vector x = b;
