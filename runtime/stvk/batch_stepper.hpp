@@ -2,11 +2,12 @@
 // stvk::BatchStepper<Model, N>: N independent instances of one model (a crowd of deformable
 // objects is one model times N), each with its own state, user force, settings and status,
 // stepped together. Each instance is a SafeNewmarkStepper; a step runs every instance up to its
-// first trial evaluation (SafeNewmarkStepper::prepare_step), evaluates the model at all those q in
-// one pass over the coefficient tables where the model offers it
-// (internal_force_and_stiffness_batch, the table form), and finishes every instance's step with
-// its own result (finish_step). Whatever else a step needs (line-search halvings, further Newton
-// iterations, retries, substeps) the instance evaluates alone.
+// first trial evaluation (SafeNewmarkStepper::prepare_step, which returns the pending step and
+// the q it wants evaluated), evaluates the model at all those q in one pass over the coefficient
+// tables where the model offers it (internal_force_and_stiffness_batch, the table form), and
+// finishes every instance's pending step with its own result (finish_step). Whatever else a step
+// needs (line-search halvings, further Newton iterations, retries, substeps) the instance evaluates
+// alone.
 //
 // An instance's trajectory is bit for bit the one a single SafeNewmarkStepper of the same model
 // and settings gives it: the batch evaluation gives each instance the bits of a single call
@@ -15,6 +16,7 @@
 // instances live on the heap (set up once in the constructor), since N of them at large r are
 // megabytes.
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "stvk/safe_newmark.hpp"
@@ -78,7 +80,8 @@ class BatchStepper {
   int step() {
     int count = 0;
     for (int i = 0; i < N; ++i) {
-      const Scalar* q = steppers_[i].prepare_step();
+      pending_[i] = steppers_[i].prepare_step();
+      const Scalar* q = pending_[i].q();
       if (!q) continue;
       index_[count] = i;
       q_[count] = q;
@@ -96,8 +99,10 @@ class BatchStepper {
     for (int n = 0; n < count; ++n) slots_[index_[n]].W = W_[n];
     for (int n = 0, i = 0; i < N; ++i) {
       const bool evaluated = n < count && index_[n] == i;
-      status_[i] = evaluated ? steppers_[i].finish_step(slots_[i].f, slots_[i].K, slots_[i].W)
-                             : steppers_[i].finish_step(nullptr, nullptr, Scalar(0));
+      status_[i] =
+          evaluated ? steppers_[i].finish_step(std::move(pending_[i]), slots_[i].f, slots_[i].K,
+                                               slots_[i].W)
+                    : steppers_[i].finish_step(std::move(pending_[i]), nullptr, nullptr, Scalar(0));
       if (evaluated) ++n;
     }
     int ok = 0;
@@ -120,7 +125,8 @@ class BatchStepper {
   std::vector<Stepper> steppers_;
   std::unique_ptr<Slot[]> slots_;
   using Scratch = typename detail::BatchScratchOf<Model>::type;
-  std::unique_ptr<Scratch[]> scratch_;  // null unless the model evaluates batches
+  std::unique_ptr<Scratch[]> scratch_;        // null unless the model evaluates batches
+  typename Stepper::PendingStep pending_[N];  // between the two halves of a step
   Status status_[N];
   int index_[N];
   const Scalar* q_[N];

@@ -1,8 +1,13 @@
 #pragma once
-// Implicit Newmark for a reduced model: M q̈ + (αM + βK(q)) q̇ + f(q) = f_ext(t) + f_user, with a
-// fixed number of Newton iterations per step (one linearization per step, as in Barbič-James, by
-// default) and an r × r SPD solve (the model's own written-out one when it has it, else LDLᵀ
+// The plain, unchecked implicit Newmark step: M q̈ + (αM + βK(q)) q̇ + f(q) = f_ext(t) + f_user,
+// a fixed number of Newton iterations per step (one linearization per step, as in Barbič-James,
+// by default) and an r × r SPD solve (the model's own written-out one when it has it, else LDLᵀ
 // without pivoting for small r, Cholesky above; pivoted LDLᵀ as the fallback: DenseSpdSolve).
+// No line search, and the energy of q_n is tested only when step n + 1 starts, so a step that
+// blows the energy up still returns ok once. Kept, not removed, as the baseline the checked step
+// is measured against: the tests that compare the two and the comparison rows of
+// docs/stability.md use it. No tool path does: stvk::SafeNewmarkStepper (stvk/safe_newmark.hpp)
+// steps every reduced path (generated models, simulate --reduced, the report, the benchmarks).
 // Nothing allocates in a step for a fixed-size model.
 #include <Eigen/Core>
 
