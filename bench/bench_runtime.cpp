@@ -62,7 +62,7 @@
 #include "reduced/reference_evaluator.hpp"
 #include "runtime_bench.hpp"
 #include "sim/load_problem.hpp"
-#include "stvk/newmark.hpp"
+#include "stvk/safe_newmark.hpp"
 
 #ifdef STVKC_HAVE_BENCH_MODELS
 namespace stvkc::bench {
@@ -365,7 +365,7 @@ void run_baseline(benchmark::State& state, Op op, const ReducedModel& m, const M
       }
       break;
     case Op::step: {
-      stvk::NewmarkStepper<Model> stepper(model);
+      stvk::SafeNewmarkStepper<Model> stepper(model);
       for (auto _ : state) {
         if (stepper.step() == stvk::Status::diverged) stepper.reset();
         benchmark::DoNotOptimize(stepper.q());

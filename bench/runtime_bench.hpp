@@ -10,7 +10,6 @@
 #include <string>
 
 #include "stvk/batch_stepper.hpp"
-#include "stvk/newmark.hpp"
 #include "stvk/status.hpp"
 
 namespace stvkc::bench {
@@ -153,22 +152,6 @@ void register_model(const ModelInfo& info) {
           static_cast<double>(std::max<long>(1, stepper.steps_taken()));
       st.counters["over_budget"] = static_cast<double>(stepper.over_budget_count());
     }
-  })->Unit(benchmark::kMicrosecond);
-
-  // Today's unchecked step (stvk::NewmarkStepper) on the same model, beside the safe step above:
-  // what the line search and the end-of-step check cost when the first iteration is accepted.
-  benchmark::RegisterBenchmark((prefix + "step_newmark").c_str(), [info](benchmark::State& st) {
-    stvk::NewmarkStepper<Model> stepper;
-    long diverged = 0;
-    for (auto _ : st) {
-      if (stepper.step() == stvk::Status::diverged) {
-        ++diverged;
-        stepper.reset();
-      }
-      benchmark::DoNotOptimize(stepper.q());
-    }
-    add_generated_counters(st, info, Op::step);
-    st.counters["diverged"] = static_cast<double>(diverged);
   })->Unit(benchmark::kMicrosecond);
 
   if constexpr (stvk::HasBatchEvaluation<Model>) {

@@ -20,7 +20,10 @@
 #include "common/pairs.hpp"
 #include "fem/problem.hpp"
 #include "fem_test_util.hpp"
+#include "model/model_file.hpp"
 #include "reduced/precompute.hpp"
+#include "reduced/reference_evaluator.hpp"
+#include "sim/reduced_simulation.hpp"
 
 namespace stvkc {
 namespace {
@@ -208,6 +211,48 @@ TEST(SafeStepDrag, R10Double) { expect_safe_drag<double, 10>("r = 10, double"); 
 TEST(SafeStepDrag, R10Float) { expect_safe_drag<float, 10>("r = 10, float"); }
 TEST(SafeStepDrag, R30Double) { expect_safe_drag<double, 30>("r = 30, double"); }
 TEST(SafeStepDrag, R30Float) { expect_safe_drag<float, 30>("r = 30, float"); }
+
+// The done-when of issue 24: `stvkc simulate --reduced` (simulate_reduced) on a hard drag scene
+// finishes all its steps, on the trajectory of the generated models' stepper. The committed
+// cantilever model cut to r = 10, its 2 N tip traction scaled to kTipScale × 2 N and held for
+// 90 % of the run, gravity and the scene's damping on, dt = 0.02 s (dt·ω1 = 0.2): the scene's
+// budget of one Newton iteration fails the check on most steps, so the run goes through the
+// failure policy again and again. (At dt = 0.04 s held loads of 4 N or more diverge with either
+// stepper on this beam, the checked one first: see the report of this change.)
+TEST(SafeStepDrag, SimulateReducedFinishesAHardDragScene) {
+  constexpr double kTipScale = 4;
+  constexpr int kR = 10, kSteps = 800;
+  ReducedModel m = truncate(
+      read_model(std::string(STVKC_SOURCE_DIR) + "/generated/cantilever/model/cantilever.json"),
+      kR);
+  m.integrator.dt = 0.02;
+  m.integrator.steps = kSteps;
+  ASSERT_EQ(m.loads.size(), 2u);
+  ASSERT_EQ(m.loads[1].kind, Load::Kind::Traction);
+  m.loads[1].force *= kTipScale;
+  m.loads[1].end = 0.9 * kSteps * m.integrator.dt;
+
+  Eigen::MatrixXd q(kR, kSteps + 1);
+  const ReducedSimStats stats = simulate_reduced(
+      m, [&](int step, double, const Eigen::VectorXd& qs) { q.col(step) = qs; }, false, false);
+  std::printf("[ measured ] simulate_reduced: %d steps, diverged %d, %d over budget, %d fallback\n",
+              stats.steps, int(stats.diverged), stats.over_budget, stats.fallbacks);
+  ASSERT_FALSE(stats.diverged) << "diverged at step " << stats.diverged_at;
+  EXPECT_EQ(stats.steps, kSteps);
+  // Hard: more than half the steps needed more than the budget (measured: see the line above).
+  EXPECT_GT(stats.over_budget, kSteps / 2);
+
+  // The same scene stepped by hand with the checked stepper: the same trajectory, bit for bit
+  // (one code path), and the over-budget and fallback steps counted as the stepper counts them.
+  const ReferenceModel ref(&m);
+  stvk::SafeNewmarkStepper<ReferenceModel> safe(ref);
+  for (int n = 1; n <= kSteps; ++n) {
+    ASSERT_NE(safe.step(), stvk::Status::diverged) << "step " << n;
+    ASSERT_TRUE(q.col(n) == Eigen::Map<const Eigen::VectorXd>(safe.q(), kR)) << "step " << n;
+  }
+  EXPECT_EQ(stats.over_budget, safe.over_budget_count());
+  EXPECT_EQ(stats.fallbacks, safe.fallback_count());
+}
 
 }  // namespace
 }  // namespace stvkc

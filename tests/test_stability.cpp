@@ -15,6 +15,7 @@
 #include <string>
 #include <stvk/central_difference.hpp>
 #include <stvk/newmark.hpp>
+#include <stvk/safe_newmark.hpp>
 #include <tuple>
 #include <vector>
 
@@ -466,9 +467,9 @@ TEST(Stability, SimulateReducedReportsExplicitDivergence) {
 }
 
 // Implicit, one Newton iteration, a huge suddenly applied load (s = 0.5: the full model inverts
-// elements there) at dt = 0.1: the linearized first step lands far up the quartic energy and the
-// stepper reports divergence at the next step; simulate_reduced names step 1, whose state failed
-// the energy test, and stops before it without NaN.
+// elements there) at dt = 0.1: even the failure policy's extra work cannot keep the energy
+// within the check, and the checked stepper reports divergence; simulate_reduced (which steps
+// with it) names that step, stops before it without NaN, and agrees with the stepper run by hand.
 TEST(Stability, SimulateReducedReportsImplicitDivergence) {
   Cell c;
   c.dt = 0.1;
@@ -479,20 +480,22 @@ TEST(Stability, SimulateReducedReportsImplicitDivergence) {
   ReducedSimStats stats;
   const Trajectory t = collect(m, stats, false);
   ASSERT_TRUE(stats.diverged);
-  EXPECT_EQ(stats.diverged_at, 1);
+  // The stepper itself, by hand: it diverges at the same step, is back at a finite state (the
+  // trajectory's last) and stays diverged.
+  stvk::SafeNewmarkStepper<ReferenceModel> st{ReferenceModel(&m)};
+  int diverged_at = -1;
+  for (int n = 1; n <= c.steps && diverged_at < 0; ++n)
+    if (st.step() == stvk::Status::diverged) diverged_at = n;
+  EXPECT_EQ(stats.diverged_at, diverged_at);
   ASSERT_EQ(static_cast<int>(t.u.size()), stats.diverged_at);
   for (const auto& q : t.u) EXPECT_TRUE(q.allFinite());
-  // The stepper itself is back at a finite state and stays diverged.
-  stvk::NewmarkStepper<ReferenceModel> st{ReferenceModel(&m)};
-  st.step();
-  EXPECT_EQ(st.step(), stvk::Status::diverged);
   EXPECT_TRUE(Eigen::Map<const Eigen::VectorXd>(st.q(), m.r).allFinite());
+  EXPECT_TRUE(Eigen::Map<const Eigen::VectorXd>(st.q(), m.r) == t.u.back());
   EXPECT_EQ(st.step(), stvk::Status::diverged);
 }
 
-// NewmarkStepper checks the energy of q_n when step n + 1 starts (its first force evaluation);
-// simulate_reduced therefore passes a state on only after the next step (or stepper.check() at
-// the end) has tested it, so the trajectory ends at a state that passes the energy test.
+// The checked stepper tests a state before the step returns it, and simulate_reduced passes on
+// only what a step returned, so the trajectory ends at a state that passes the energy test.
 TEST(Stability, ImplicitTrajectoryEndsAtAStateThatPassesTheEnergyTest) {
   Cell c;
   c.dt = 0.1;

@@ -20,7 +20,8 @@ struct Model {
   static constexpr int r = 20;
   static constexpr bool kMassIdentity = true;
   // Newton on the incremental potential with a line search and a checked result
-  // (stvk/safe_newmark.hpp); stvk::NewmarkStepper<Model> is the unchecked step
+  // (stvk/safe_newmark.hpp), as in every reduced path of stvkc; stvk::NewmarkStepper<Model>
+  // (stvk/newmark.hpp) is the plain, unchecked step, kept only as the baseline it is measured by
   using Stepper = stvk::SafeNewmarkStepper<Model>;
 
   static constexpr int size() { return r; }

@@ -66,9 +66,12 @@ int cmd_simulate(const SimulateArgs& a) {
     const ReducedModel m = reduced_model_for(a.choice, p);
     const ReducedSimStats s = simulate_reduced(m, on_step, true, progress);
     fmt::print(stderr,
-               "simulate (reduced, r = {}): {} steps, {} fallback solves, {:.3f} s, {:.2f} "
-               "us/step (reference evaluator); wrote {}\n",
-               m.r, s.steps, s.fallbacks, s.seconds, s.steps ? 1e6 * s.seconds / s.steps : 0.0,
+               "simulate (reduced, r = {}): {} steps, {} with the fallback solve, {} over the "
+               "Newton budget (redone as integrator.on_failure says), {:.3f} s, {:.2f} us/step "
+               "(reference evaluator, {}); wrote {}\n",
+               m.r, s.steps, s.fallbacks, s.over_budget, s.seconds,
+               s.steps ? 1e6 * s.seconds / s.steps : 0.0,
+               m.integrator.beta == 0.0 ? "central differences" : "stvk::SafeNewmarkStepper",
                a.out);
     if (s.diverged) {
       // Kept on purpose: the trajectory up to the divergence is what shows where it went wrong.

@@ -6,7 +6,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <stvk/newmark.hpp>
+#include <stvk/central_difference.hpp>
+#include <stvk/safe_newmark.hpp>
 
 #include "common/error.hpp"
 #include "fem/problem.hpp"
@@ -41,6 +42,28 @@ double median_step_us(Stepper& stepper, int steps) {
   }
   std::nth_element(batches.begin(), batches.begin() + batches.size() / 2, batches.end());
   return batches[batches.size() / 2];
+}
+
+struct StepCost {
+  double us = kNaN, mean_newton = kNaN;
+};
+
+// A row's cost with the generated solver's own stepper (Model::Stepper: the safe step, central
+// differences for beta = 0), so that every row compares like with like.
+template <class Model>
+StepCost step_cost(const Model& model, const ReducedModel& m, int steps) {
+  StepCost c;
+  if (m.integrator.beta == 0.0) {
+    stvk::CentralDifferenceStepper<Model> stepper(model);
+    c.us = median_step_us(stepper, steps);
+    c.mean_newton = 0;
+  } else {
+    stvk::SafeNewmarkStepper<Model> stepper(model);
+    c.us = median_step_us(stepper, steps);
+    c.mean_newton = static_cast<double>(stepper.newton_iterations_used()) /
+                    static_cast<double>(std::max<long>(1, stepper.steps_taken()));
+  }
+  return c;
 }
 
 struct Errors {
@@ -204,7 +227,7 @@ ReportResult run_report(const ReportOptions& o) {
 
       // The generic tables, with the same stepper.
       const ReferenceModel ref(&m);
-      stvk::NewmarkStepper<ReferenceModel> ref_stepper(ref);
+      const StepCost ref_cost = step_cost(ref, m, steps);
       Eigen::MatrixXd q_ref(r, steps + 1);
       ReducedSimStats rs = simulate_reduced(
           m, [&](int step, double, const Eigen::VectorXd& q) { q_ref.col(step) = q; }, false,
@@ -213,26 +236,26 @@ ReportResult run_report(const ReportOptions& o) {
       ReportRow e = g;
       e.method = "reference evaluator";
       e.compile_seconds = kNaN;
-      e.step_us = median_step_us(ref_stepper, steps);
+      e.step_us = ref_cost.us;
       e.speedup = full_step_us / e.step_us;
       e.trajectory_error = ref_err.euclid;
       e.trajectory_error_mass = ref_err.mass;
       e.fallbacks = rs.fallbacks;
-      e.mean_newton = m.integrator.newton_iterations;
+      e.mean_newton = ref_cost.mean_newton;
       e.diverged_at = rs.diverged ? rs.diverged_at : -1;
       res.rows.push_back(e);
 
       // No precomputation: project the full model at every evaluation (timed on a short run).
       const ProjectedModel proj(&fem, &m);
-      stvk::NewmarkStepper<ProjectedModel> proj_stepper(proj);
+      const StepCost proj_cost = step_cost(proj, m, std::min(steps, o.projection_steps));
       ReportRow pr = g;
       pr.method = "projection (no precompute)";
       pr.precompute_seconds = pr.compile_seconds = kNaN;
-      pr.step_us = median_step_us(proj_stepper, std::min(steps, o.projection_steps));
+      pr.step_us = proj_cost.us;
       pr.speedup = full_step_us / pr.step_us;
       pr.trajectory_error = pr.trajectory_error_mass = kNaN;  // equals the polynomial's
       pr.fallbacks = 0;
-      pr.mean_newton = m.integrator.newton_iterations;
+      pr.mean_newton = proj_cost.mean_newton;  // over its short timed run
       pr.diverged_at = -1;
       res.rows.push_back(pr);
 

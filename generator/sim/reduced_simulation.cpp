@@ -4,7 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <stvk/central_difference.hpp>
-#include <stvk/newmark.hpp>
+#include <stvk/safe_newmark.hpp>
 
 #include "common/error.hpp"
 #include "common/progress.hpp"
@@ -19,53 +19,35 @@ template <class Stepper>
 ReducedSimStats run(const ReducedModel& m, Stepper& stepper, const StepCallback& on_step,
                     bool reconstruct, bool progress) {
   ReducedSimStats stats;
-  // A state is passed on only once it has passed the stepper's energy test: the implicit stepper
-  // tests q_n when step n + 1 starts, so each state waits one step (the last one is checked).
-  Eigen::VectorXd held(m.r);
-  double held_time = 0.0;
-  auto hold = [&] {
-    held = Eigen::Map<const Eigen::VectorXd>(stepper.q(), m.r);
-    held_time = stepper.time();
-  };
+  // Both steppers check a state before the step returns it (the safe one its energy and residual,
+  // central differences its energy), and a step that fails leaves the last good state: every
+  // state a step returns is passed on, and the trajectory ends at the step before a divergence.
   auto emit = [&](int step) {
+    const Eigen::Map<const Eigen::VectorXd> q(stepper.q(), m.r);
     if (reconstruct)
-      on_step(step, held_time, m.U * held);
+      on_step(step, stepper.time(), m.U * q);
     else
-      on_step(step, held_time, held);
+      on_step(step, stepper.time(), q);
   };
   Progress bar("simulate (reduced)", m.integrator.steps, progress);
-  hold();
+  emit(0);
   double stepping = 0.0;
-  int step = 1;
-  for (; step <= m.integrator.steps; ++step) {
+  for (int step = 1; step <= m.integrator.steps; ++step) {
     const auto a = std::chrono::steady_clock::now();
     const stvk::Status s = stepper.step();
     stepping += std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
-    if (s == stvk::Status::diverged) break;
-    emit(step - 1);  // the held state passed the test as this step started
-    if (s == stvk::Status::fallback) ++stats.fallbacks;
-    hold();
+    if (s == stvk::Status::diverged) {
+      stats.diverged = true;
+      stats.diverged_at = step;
+      break;
+    }
+    stats.over_budget += s == stvk::Status::over_budget;
+    stats.steps = step;
+    emit(step);
     bar.update(step);
   }
-  const int last = m.integrator.steps;
-  if (step > last && stepper.check() != stvk::Status::diverged) {
-    emit(last);
-    stats.steps = last;
-  } else {
-    stats.diverged = true;
-    if (step > last) step = last;  // the final check failed the last step's state
-    // A failed step leaves the stepper at its last good state: the held one if the step itself
-    // failed, the one before when the held state failed the test at the step's start.
-    if (step <= last && Eigen::Map<const Eigen::VectorXd>(stepper.q(), m.r) == held &&
-        !(step == last && stepper.time() != held_time)) {
-      emit(step - 1);
-      stats.diverged_at = step;
-      stats.steps = step - 1;
-    } else {
-      stats.diverged_at = step - 1 > 0 ? step - 1 : step;
-      stats.steps = std::max(0, stats.diverged_at - 1);
-    }
-  }
+  // The stepper's count: an over-budget step may have used the fallback solve too.
+  stats.fallbacks = stepper.fallback_count();
   stats.seconds = stepping;
   return stats;
 }
@@ -106,7 +88,7 @@ ReducedSimStats simulate_reduced(const ReducedModel& m, const StepCallback& on_s
     stvk::CentralDifferenceStepper<ReferenceModel> stepper(model);
     return run(m, stepper, on_step, reconstruct, progress);
   }
-  stvk::NewmarkStepper<ReferenceModel> stepper(model);
+  stvk::SafeNewmarkStepper<ReferenceModel> stepper(model);
   return run(m, stepper, on_step, reconstruct, progress);
 }
 

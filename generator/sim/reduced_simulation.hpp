@@ -1,6 +1,7 @@
 #pragma once
-// Reduced simulation on the reference evaluator, with the runtime's own steppers, reconstructing
-// u = U q so that its output has exactly the shape of the full-space simulation's.
+// Reduced simulation on the reference evaluator, with the runtime's own steppers (the generated
+// models' stvk::SafeNewmarkStepper, or central differences for beta = 0), reconstructing u = U q
+// so that its output has exactly the shape of the full-space simulation's.
 #include <Eigen/Core>
 
 #include "reduced/reduced_model.hpp"
@@ -9,10 +10,12 @@
 namespace stvkc {
 
 struct ReducedSimStats {
-  int steps = 0;
-  int fallbacks = 0;
+  int steps = 0;        // steps completed: the trajectory holds states 0 … steps
+  int fallbacks = 0;    // steps that used the fallback (modified LDLᵀ) solve
+  int over_budget = 0;  // steps that failed their check within the Newton budget and were
+                        // redone as integrator.on_failure says (Status::over_budget)
   bool diverged = false;
-  int diverged_at = -1;  // the step whose state failed; the trajectory ends at the step before
+  int diverged_at = -1;  // the step that failed even so; the trajectory ends at the step before
   double seconds = 0.0;  // stepping only
 };
 
