@@ -336,6 +336,16 @@ def values(mx):
             v[f"{sc}_{k}"] = num(x) if isinstance(x, float) else x
     for sc in IMPLICIT:
         claim(stats[sc]["silent_energy"] == 0, "a state above the check is not handed out")
+    # Cell by cell: stable with one stepper and not with the other, at the same budget.
+    for safe, plain in (("safe1", "plain1"), ("safe5", "plain5")):
+        pairs = [(c, mx.cell(c.E, c.nu, c.dt, c.level, plain, c.plane))
+                 for c in mx.cells if c.scheme == safe]
+        v[f"{safe}_only_stable"] = sum(c.stable and not p.stable for c, p in pairs)
+        plain_only = [c for c, p in pairs if p.stable and not c.stable]
+        v[f"{plain}_only_stable"] = len(plain_only)
+        if safe == "safe5":
+            claim(all(c.E >= 1e9 and c.dt >= 1e-2 and c.diverged for c in plain_only),
+                  "all at E ≥ 1e9 and dt ≥ 1e-2, where the checked step reports divergence")
     v["safe_silent_list"] = joined([
         f"{c.material()} dt = {sci(c.dt, 0)} s = {num(c.level)} {c.scheme} "
         f"(dt·ω1 {num(c.dt_omega1, 2)}): E/budget {num(c.max_energy_over_budget)}, "
@@ -423,6 +433,11 @@ def values(mx):
             v[f"long_{tag}_r{r}_final"] = sci(s["final_change"])
     claim(all(s["damped_worst_rise"] < 0 for s in mx.data["long_swings"] if s["ok"]),
           "Damped runs lose energy at every step")
+    claim(all(s["drift_half"] >= 0.9 * s["drift"] for s in mx.data["long_swings"]
+              if s["newton"] == k), "an oscillation that does not grow")
+    claim(all(0.4 * s["drift"] <= s["drift_half"] <= 0.6 * s["drift"] and s["final_change"] < 0
+              for s in mx.data["long_swings"] if s["newton"] == 1),
+          "leaks away steadily, about half of it over the first half of the run")
 
     # Where StVK breaks down: the load sweep at E = 1e7, ν = 0.3, dt = 1e-4.
     before = inverted = None
