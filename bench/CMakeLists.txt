@@ -61,8 +61,9 @@ if(STVKC_BENCH_MODELS)
   add_subdirectory(models)
 endif()
 
-# The stability matrix of the reduced cantilever against the full-space reference; writes
-# docs/stability.md (a plain program, not a Google Benchmark one).
+# The stability matrix of the reduced cantilever against the full-space reference (a plain
+# program, not a Google Benchmark one); writes docs/stability_cells.csv and
+# docs/stability_data.json, from which bench/stability_report.py writes docs/stability.md.
 add_executable(stability_matrix ${CMAKE_CURRENT_SOURCE_DIR}/stability_matrix.cpp)
 target_link_libraries(stability_matrix PRIVATE stvkc_core)
 target_compile_definitions(stability_matrix PRIVATE STVKC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
