@@ -154,8 +154,9 @@ function(stvk_add_model target)
   endforeach()
   # The renderer resolves the form again (so the preamble says why: "form auto: table for r > 4")
   # and fails if that is not the planned one, rather than leave a planned output unwritten.
+  # The renderer runs `stvkc layout` for the tables and the surface: the C++ side lays them out.
   set(_render_args "${_model}" -o "${_dir}" --expect-form "${_form}"
-                   --templates "${STVKC_TEMPLATES_DIR}" --quiet)
+                   --templates "${STVKC_TEMPLATES_DIR}" --stvkc $<TARGET_FILE:${_exe}> --quiet)
   if(ARG_FORM)
     list(APPEND _render_args --form "${ARG_FORM}")
   endif()
@@ -181,7 +182,7 @@ function(stvk_add_model target)
   add_custom_command(
     OUTPUT ${_outputs}
     COMMAND "${STVKC_PYTHON}" "${STVKC_RENDER_SCRIPT}" ${_render_args}
-    DEPENDS ${_model_deps} ${_templates} ${_render_sources}
+    DEPENDS ${_model_deps} ${_templates} ${_render_sources} ${_exe}
     COMMENT "stvkc render ${target}: ${_files} (${_form})"
     VERBATIM)
 

@@ -42,6 +42,9 @@ add_test(NAME render_compile
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/render/check_generated.py
                  ${_stvkc_compilers} --runtime ${PROJECT_SOURCE_DIR}/runtime --eigen ${_stvkc_eigen_inc})
 set_tests_properties(render_compile PROPERTIES TIMEOUT 1200)
+# The renderer runs `stvkc layout` for the table form's tables and a 3D mesh's surface.
+set_tests_properties(render_unit golden render_compile PROPERTIES
+                     ENVIRONMENT "STVKC=$<TARGET_FILE:stvkc>")
 
 # The goldens compile warning-free as part of the test build (and stvkc_tests steps them).
 file(GLOB STVKC_GOLDEN_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/*/*.cpp)

@@ -1,6 +1,7 @@
-// stvk::TableKernel (runtime/stvk/table_kernel.hpp) on its own: tables laid out here from a model
-// file as stvk/table_layout.hpp specifies, the kernel's force, stiffness and energy against the
-// reference evaluator, in both C4 layouts and both scalars. The generated models test the same
+// stvk::TableKernel (runtime/stvk/table_kernel.hpp) on its own: tables laid out from a model file
+// by the precompiler's writer (the one the renderer's tables come from, on stvk/table_layout.hpp),
+// the kernel's force, stiffness and energy against the reference evaluator, in the three C4
+// layouts and both scalars. The generated models test the same
 // kernel through the renderer's tables (test_generated_models.cpp); this test needs no renderer,
 // so the kernel is checked by the sanitizer build like any other runtime code.
 #include <gtest/gtest.h>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "common/pairs.hpp"
+#include "model/laid_out_tables.hpp"
 #include "model/model_file.hpp"
 #include "reduced/reference_evaluator.hpp"
 #include "stvk/table_kernel.hpp"
@@ -74,47 +76,20 @@ ReducedModel random_model(int r, unsigned seed) {
   return m;
 }
 
-// The tables of one model in the layout of TableLayout<Scalar, R>, rounded to Scalar.
+// The tables of one model as the precompiler lays them out for the renderer (stvkc::lay_out_tables,
+// on stvk/table_layout.hpp), rounded to Scalar as the generated literals are.
 template <class Scalar, int R, stvk::C4Layout Layout>
 struct LaidOut {
-  using Sizes = stvk::TableLayout<Scalar, R>;
   std::vector<Scalar, Eigen::aligned_allocator<Scalar>> k0, c3t, c4;
 
   explicit LaidOut(const ReducedModel& m) {
-    const int P = Sizes::kPairs, padded = Sizes::kPairsPadded;
-    k0.assign(padded, Scalar(0));
-    for (int j = 0; j < R; ++j)
-      for (int i = 0; i <= j; ++i) k0[stvkc::pair_index(i, j)] = Scalar(m.K0(i, j));
-    c3t.assign(static_cast<size_t>(R) * padded, Scalar(0));
-    for (int k = 0; k < R; ++k)
-      for (int p = 0; p < P; ++p) c3t[k * padded + p] = Scalar(m.C3(p, k));
-    if constexpr (Layout == stvk::C4Layout::full) {
-      for (int s = 0; s < P; ++s) {
-        for (int p = 0; p < P; ++p) c4.push_back(Scalar(m.C4[stvkc::packed_index(s, p)]));
-        c4.resize(c4.size() + padded - P, Scalar(0));
-      }
-    } else if constexpr (Layout == stvk::C4Layout::symmetric) {
-      // The entry of the sorted quadruple a <= b <= c <= d from the pair (a, b), (c, d).
-      for (int c = 0; c < R; ++c) {
-        for (int d = c; d < R; ++d) {
-          for (int b = 0; b <= c; ++b) {
-            for (int a = 0; a <= b; ++a) {
-              const int ab = stvkc::pair_index(a, b), cd = stvkc::pair_index(c, d);
-              c4.push_back(Scalar(m.C4[stvkc::packed_index(ab, cd)]));
-            }
-            c4.resize(c4.size() + Sizes::row_length(b) - (b + 1), Scalar(0));
-          }
-        }
-      }
-    } else {
-      for (int p = 0; p < P; ++p) {
-        for (int s = 0; s <= p; ++s) {
-          const double c = m.C4[stvkc::packed_index(p, s)];
-          c4.push_back(Scalar(s == p ? c / 2 : c));
-        }
-        c4.resize(c4.size() + (p / Sizes::kBlock + 1) * Sizes::kBlock - (p + 1), Scalar(0));
-      }
-    }
+    const stvkc::LaidOutTables t = stvkc::lay_out_tables(m, sizeof(Scalar), Layout);
+    const auto rounded = [](const std::vector<double>& v) {
+      return std::vector<Scalar, Eigen::aligned_allocator<Scalar>>(v.begin(), v.end());
+    };
+    k0 = rounded(t.k0.numbers);
+    c3t = rounded(t.c3t.numbers);
+    c4 = rounded(t.c4.numbers);
   }
   stvk::Tables<Scalar> tables() const { return {k0.data(), c3t.data(), c4.data()}; }
 };
@@ -235,6 +210,51 @@ TEST(TableKernel, SymmetricBatchIsTheSingleCallAcrossGroups) {
     EXPECT_EQ(K1, K[n]) << "instance " << n;
     EXPECT_EQ(W1, W[n]) << "instance " << n;
   }
+}
+
+// The tags a generated .cpp carries beside its rows (templates/tables.j2) pass the check it
+// static_asserts as the writer lays them out, and fail it with any two rows swapped: a table in
+// another order does not compile (render_compile renders and compiles such a .cpp).
+TEST(TableLayout, RowTagsRejectTwoSwappedRows) {
+  using stvk::C4Layout;
+  const ReducedModel m = stvkc::truncate(cantilever(), 6);
+  const auto tags = [](const stvkc::LaidOutTable& t) {
+    std::vector<stvk::RowTag> out;
+    for (const stvk::Row& row : t.rows) out.push_back(row.tag);
+    return out;
+  };
+  for (C4Layout layout : {C4Layout::full, C4Layout::packed_triangle, C4Layout::symmetric}) {
+    const stvkc::LaidOutTables t = stvkc::lay_out_tables(m, sizeof(double), layout);
+    std::vector<stvk::RowTag> c3t = tags(t.c3t), c4 = tags(t.c4);
+    const auto pass = [&] {
+      return t.shape.rows_are(layout, c3t.data(), c3t.size(), c4.data(), c4.size());
+    };
+    EXPECT_TRUE(pass()) << stvk::c4_layout_name(layout);
+    std::swap(c4[1], c4[4]);
+    EXPECT_FALSE(pass()) << stvk::c4_layout_name(layout);
+    std::swap(c4[1], c4[4]);
+    std::swap(c3t[0], c3t[5]);
+    EXPECT_FALSE(pass()) << stvk::c4_layout_name(layout);
+    std::swap(c3t[0], c3t[5]);
+    c4.pop_back();
+    EXPECT_FALSE(pass()) << stvk::c4_layout_name(layout) << ": a row short";
+  }
+}
+
+// The laid-out numbers in the order the kernel reads: two C4 rows swapped give another
+// stiffness, which is why the order is checked at compile time rather than trusted.
+TEST(TableLayout, SwappedRowsChangeTheKernelsNumbers) {
+  constexpr int R = 6;
+  using Kernel = stvk::TableKernel<double, R, stvk::C4Layout::full, TestUnit>;
+  const ReducedModel m = stvkc::truncate(cantilever(), R);
+  LaidOut<double, R, stvk::C4Layout::full> laid(m);
+  std::vector<double> q(R, 0.01), K(R * R), K_swapped(R * R);
+  Kernel::stiffness(laid.tables(), q.data(), K.data());
+  const int padded = Kernel::kPairsPadded;
+  std::swap_ranges(laid.c4.begin() + 1 * padded, laid.c4.begin() + 2 * padded,
+                   laid.c4.begin() + 4 * padded);
+  Kernel::stiffness(laid.tables(), q.data(), K_swapped.data());
+  EXPECT_NE(K, K_swapped);
 }
 
 TEST(TableKernel, LayoutSizes) {

@@ -1,4 +1,5 @@
-// stvkc generate MODEL.json -o DIR [--form F] [--scalar S] [--name N]: runs the Jinja2 renderer.
+// stvkc generate MODEL.json -o DIR [--form F] [--scalar S] [--name N] [--c4-layout L]: runs the
+// Jinja2 renderer.
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -16,7 +17,7 @@ int cmd_generate(const GenerateArgs& o) {
       !o.name.empty() && problem != NameProblem::None)
     fail("--name '{}' {}; pass another name", o.name, name_problem_text(problem));
   const ProcessResult r =
-      run_renderer({o.model, o.out_dir, o.form, o.scalar, o.name, "stvkc generate"});
+      run_renderer({o.model, o.out_dir, o.form, o.scalar, o.name, "stvkc generate", o.c4_layout});
   std::fputs(r.out.c_str(), stdout);
   std::fputs(r.err.c_str(), stderr);
   return r.exit_code;

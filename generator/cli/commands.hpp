@@ -42,6 +42,13 @@ struct PrecomputeArgs {
 struct GenerateArgs {
   std::string model, out_dir;
   std::string form, scalar, name;  // empty: as the model file says
+  std::string c4_layout;           // empty: the renderer's choice by r and scalar
+};
+
+struct LayoutArgs {
+  std::string model, out;
+  std::string scalar = "double";
+  std::string c4_layout;  // empty: no tables, only the surface
 };
 
 struct ReportArgs {
@@ -72,6 +79,7 @@ struct SimulateArgs {
 int cmd_modes(const ModesArgs& args);
 int cmd_precompute(const PrecomputeArgs& args);
 int cmd_generate(const GenerateArgs& args);
+int cmd_layout(const LayoutArgs& args);
 int cmd_report(const ReportArgs& args);
 int cmd_static(const StaticArgs& args);
 int cmd_simulate(const SimulateArgs& args);

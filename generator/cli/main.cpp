@@ -18,6 +18,7 @@
 
 #include "cli/commands.hpp"
 #include "report/report_bases.hpp"
+#include "stvk/table_layout.hpp"
 
 namespace {
 
@@ -40,6 +41,14 @@ CLI::Validator whole_number(int min) {
         return {};
       },
       "");
+}
+
+// stvk/table_layout.hpp's C4 layouts, after `auto` where the renderer may choose one by r.
+std::vector<std::string> c4_layout_names(bool with_auto) {
+  std::vector<std::string> names;
+  if (with_auto) names.emplace_back("auto");
+  for (std::string_view n : stvk::kC4LayoutNames) names.emplace_back(n);
+  return names;
 }
 
 std::vector<std::string> report_basis_names() {
@@ -131,6 +140,25 @@ Command add_generate(CLI::App& parent) {
       ->add_option("--name", a->name,
                    "namespace stvk::models::NAME and file names (default: the model's name)")
       ->type_name("NAME");
+  c.app->add_option("--c4-layout", a->c4_layout, "the table form's C4 layout (default: by r)")
+      ->type_name("LAYOUT")
+      ->check(CLI::IsMember(c4_layout_names(true)));
+  return c;
+}
+
+Command add_layout(CLI::App& parent) {
+  auto a = std::make_shared<LayoutArgs>();
+  Command c =
+      command(parent, "layout",
+              "a model's tables laid out for the renderer (stvk/table_layout.hpp)", a, cmd_layout);
+  c.app->add_option("MODEL", a->model, "the model file (MODEL.json)")->type_name("")->required();
+  c.app->add_option("-o", a->out, "the layout file to write")->type_name("FILE")->required();
+  c.app->add_option("--scalar", a->scalar, "the generated code's scalar type")
+      ->type_name("SCALAR")
+      ->check(CLI::IsMember({"double", "float"}));
+  c.app->add_option("--c4-layout", a->c4_layout, "the C4 layout (default: no tables)")
+      ->type_name("LAYOUT")
+      ->check(CLI::IsMember(c4_layout_names(false)));
   return c;
 }
 
@@ -264,8 +292,9 @@ int main(int argc, char** argv) {
                        "print the version and exit");
   app.require_subcommand(1);
 
-  const std::vector<Command> commands = {add_modes(app),  add_precompute(app), add_generate(app),
-                                         add_report(app), add_static(app),     add_simulate(app)};
+  const std::vector<Command> commands = {add_modes(app),   add_precompute(app), add_generate(app),
+                                         add_layout(app),  add_report(app),     add_static(app),
+                                         add_simulate(app)};
 
   for (const Command& c : commands) c.app->group("Commands");
   // Set after the commands, which would inherit it: their help ends with their options.

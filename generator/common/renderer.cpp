@@ -11,6 +11,9 @@ ProcessResult run_renderer(const RenderRequest& q) {
   if (!q.scalar.empty()) cmd.insert(cmd.end(), {"--scalar", q.scalar});
   if (!q.name.empty()) cmd.insert(cmd.end(), {"--name", q.name});
   if (!q.program.empty()) cmd.insert(cmd.end(), {"--program", q.program});
+  if (!q.c4_layout.empty()) cmd.insert(cmd.end(), {"--c4-layout", q.c4_layout});
+  // The renderer asks this very binary to lay out the tables (`stvkc layout`).
+  cmd.insert(cmd.end(), {"--stvkc", stvkc_executable().string()});
   return run_process(cmd);
 }
 

@@ -50,4 +50,10 @@ fs::path solver_driver_source() {
                 installed_or("share/stvkc/report/solver_driver.cpp", STVKC_SOLVER_DRIVER).string());
 }
 
+fs::path stvkc_executable() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::path("stvkc") : exe;
+}
+
 }  // namespace stvkc

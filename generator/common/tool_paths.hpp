@@ -14,5 +14,7 @@ std::filesystem::path runtime_include_dir();
 std::string eigen_include_dir();
 std::string cxx_compiler();
 std::filesystem::path solver_driver_source();
+// This stvkc binary, which the renderer runs to lay out tables (`stvkc layout`).
+std::filesystem::path stvkc_executable();
 
 }  // namespace stvkc

@@ -22,7 +22,7 @@ CompiledSolver build_solver(const ReducedModel& model, const fs::path& dir,
   const fs::path header = dir / (model.name + ".json");
   write_model(model, header);
   CompiledSolver s;
-  const ProcessResult rendered = run_renderer({header, dir, form, "", "", "stvkc report"});
+  const ProcessResult rendered = run_renderer({header, dir, form, "", "", "stvkc report", ""});
   if (rendered.exit_code != 0) fail("rendering {} failed:\n{}", header.string(), rendered.err);
   s.render_seconds = rendered.seconds;
   // The renderer's last line says which form it chose: "...: r = 20, table, double -> ...".

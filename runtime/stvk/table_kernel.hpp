@@ -38,6 +38,7 @@ namespace stvk {
 template <class Scalar, int R, C4Layout Layout, class Unit>
 struct TableKernel {
   using Sizes = TableLayout<Scalar, R>;
+  static constexpr C4Layout kLayout = Layout;
   static constexpr int kPairs = Sizes::kPairs;
   static constexpr int kBlock = Sizes::kBlock;
   static constexpr int kPairsPadded = Sizes::kPairsPadded;
@@ -180,7 +181,7 @@ struct TableKernel {
     // not tell how far it runs and warned (-Waggressive-loop-optimizations).
     constexpr int kGrouped = kPairs / 4 * 4;
     for (int p = 0; p < kGrouped; p += 4) {
-      const int length = (p / kBlock + 1) * kBlock;
+      const int length = Sizes::row_length(p);
       const Scalar* r0 = row;
       const Scalar* r1 = r0 + length;
       const Scalar* r2 = r1 + length;
@@ -216,7 +217,7 @@ struct TableKernel {
       row += 4 * length;
     }
     for (int p = kGrouped; p < kPairs; ++p) {
-      const int length = (p / kBlock + 1) * kBlock;
+      const int length = Sizes::row_length(p);
       for (int n = 0; n < count; ++n) {
         const Scalar* z = terms[n].z;
         Scalar* m4 = terms[n].m4;

@@ -24,7 +24,7 @@ sys.path.insert(0, os.path.join(ROOT, "generator", "render"))
 sys.path.insert(0, os.path.join(ROOT, "tests", "golden"))
 
 import make_synthetic_model  # noqa: E402
-from stvkc_render import cli, model_file  # noqa: E402
+from stvkc_render import cli, laid_out, model_file  # noqa: E402
 
 # Tolerances, relative to the norm of the reference: double keeps ~1e-15 per operation and the
 # kernels sum at most a few hundred terms of like size (measured worst ~1e-15 here); float's unit
@@ -44,7 +44,13 @@ VARIANTS = [
      [("auto", "double"), ("auto", "float")]),
     # above forms.DENSE_C4_MAX_R: the table form's packed triangle of C4
     ("triangle13", ["--r", "13", "--loads", "1"], [("table", "double"), ("table", "float")]),
+    # the distinct entries of C4 (auto picks them from forms.SYMMETRIC_C4_MIN_R on), on request
+    ("symmetric10", ["--r", "10", "--loads", "1"],
+     [("table", "double", "symmetric"), ("table", "float", "symmetric")]),
 ]
+
+# What the compiler says when a table's rows are not in stvk/table_layout.hpp's order.
+ORDER_MESSAGE = "the table rows are not in stvk/table_layout.hpp's order"
 
 # Each compiler builds the generated .cpp files (the table kernels) twice: for the baseline x86-64
 # (stvk::Pack is 32 bytes, which the compiler splits into SSE halves) and for x86-64-v4, where it
@@ -187,9 +193,10 @@ def check(args):
             make_synthetic_model.main(["-o", json_path, "--name", model_name] + options)
             model = model_file.load(json_path)
             points = [[rng.uniform(-0.8, 0.8) for _ in range(model.r)] for _ in range(3)]
-            for form, scalar in renders:
+            for form, scalar, *c4_layout in renders:
                 name = f"{model_name}_{form}_{scalar}"
-                files, ctx = cli.render(model, form, scalar, name)
+                files, ctx = cli.render(model, form, scalar, name, c4_layout=(c4_layout or
+                                                                              ["auto"])[0])
                 cli.write_outputs(files, os.path.join(work, "gen"), name)
                 variants.append({
                     "name": name, "model": model, "scalar": scalar, "points": points,
@@ -206,6 +213,7 @@ def check(args):
                 if f.endswith(".cpp")]
         for cxx in args.cxx:
             failures += compile_and_compare(cxx, args, work, src, cpps, variants)
+            failures += swapped_rows_fail(cxx, args, work)
     finally:
         if args.keep:
             print(f"kept {work}")
@@ -263,6 +271,49 @@ def compile_and_compare(cxx, args, work, src, cpps, variants):
             bad.append(f"{build}: driver exited {run.returncode}: {run.stderr}")
             continue
         bad += compare(build, variants, run.stdout)
+    return bad
+
+
+def swapped_rows_fail(cxx, args, work):
+    """A table whose rows `stvkc layout` wrote in another order does not compile: two rows of C4
+    (each with its tag, as a stale or foreign layout would carry them) swapped before the renderer
+    formats them, in each C4 layout, must stop the compiler with ORDER_MESSAGE."""
+    mdir = os.path.join(work, "model_swapped")
+    json_path = os.path.join(mdir, "swapped.json")
+    if not os.path.exists(json_path):
+        make_synthetic_model.main(["-o", json_path, "--name", "swapped", "--r", "6"])
+    model = model_file.load(json_path)
+    real_run = laid_out.run
+
+    def swapped_run(*a, **k):
+        laid = real_run(*a, **k)
+        c4 = laid["tables"]["c4"]
+        rows, values = list(c4.rows), c4.row_values()
+        rows[1], rows[4] = rows[4], rows[1]
+        values[1], values[4] = values[4], values[1]
+        laid["tables"]["c4"] = laid_out.Table(rows, [x for row in values for x in row])
+        return laid
+
+    bad = []
+    laid_out.run = swapped_run
+    try:
+        for layout in ("full", "packed_triangle", "symmetric"):
+            name = f"swapped_{layout}"
+            files, _ = cli.render(model, "table", "double", name, c4_layout=layout)
+            out = os.path.join(work, "swapped_" + layout)
+            cli.write_outputs(files, out, name)
+            cmd = [cxx, "-std=c++20", "-fsyntax-only", "-I", args.runtime, "-I", out,
+                   os.path.join(out, name + ".cpp")]
+            proc = subprocess.run(cmd, capture_output=True, text=True)
+            if proc.returncode == 0 or ORDER_MESSAGE not in proc.stderr:
+                bad.append(f"{cxx}: a {layout} C4 table with rows 1 and 4 swapped "
+                           f"{'compiled' if proc.returncode == 0 else 'failed otherwise'}; "
+                           f"expected the static_assert '{ORDER_MESSAGE}':\n"
+                           f"{proc.stderr[-3000:]}")
+            else:
+                print(f"{cxx}: {layout} C4 rows 1 and 4 swapped: the build fails, as it must")
+    finally:
+        laid_out.run = real_run
     return bad
 
 

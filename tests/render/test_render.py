@@ -305,6 +305,27 @@ class Rendering(Fixture):
             self.assertEqual(forms.choose_c4_layout("auto", r_min - 1, scalar), "packed_triangle")
         self.assertEqual(forms.choose_c4_layout("packed_triangle", 60, "double"), "packed_triangle")
 
+    def test_table_rows_carry_their_tags(self):
+        # Each row of C3ᵀ and C4 as `stvkc layout` wrote it, with its tag, which the .cpp
+        # static_asserts (render_compile shows that two swapped rows do not compile).
+        m = model_file.load(self.make("--r", "3", name="tags"))
+        cpp = cli.render(m, "table", "double", c4_layout="packed_triangle")[0]["tags.cpp"]
+        self.assertIn("constexpr stvk::RowTag kC3TRows[Model::r] = {\n    {0}, {1}, {2},\n};",
+                      cpp)
+        self.assertIn("constexpr stvk::RowTag kC4Rows[] = {\n    {0, 0}, {0, 1}, {1, 1}, {0, 2}, "
+                      "{1, 2}, {2, 2},\n};", cpp)
+        self.assertIn("rows_are(Kernel::kLayout, kC3TRows, kC4Rows)", cpp)
+
+    def test_no_stvkc_to_lay_out_is_an_error(self):
+        p = self.make("--r", "6")
+        err = io.StringIO()
+        with redirect_stderr(err):
+            rc = cli.main([p, "-o", os.path.join(self.tmp, "o"), "--form", "table", "--stvkc",
+                           os.path.join(self.tmp, "no_such_stvkc")])
+        self.assertEqual(rc, 1)
+        self.assertIn("no_such_stvkc: cannot run it", err.getvalue())
+        self.assertIn("--stvkc", err.getvalue())
+
     def test_written_solve_threshold(self):
         # solve_spd up to solve.WRITTEN_OUT_SOLVE_MAX_R, in the .cpp of the table form and inline
         # in the header of the unrolled one (which may have no .cpp); none above it.

@@ -18,7 +18,7 @@ import sys
 import tempfile
 import tomllib
 
-from . import context, data_files, emit, forms, input_file, literals, model_file
+from . import context, data_files, emit, forms, input_file, laid_out, literals, model_file
 
 
 def default_templates_dir():
@@ -54,10 +54,11 @@ def read_scene_defaults(path):
 SCENE_DEFAULTS = read_scene_defaults(_scene_defaults_file())
 
 
-def render(model, form="auto", scalar="double", name=None, templates_dir=None, c4_layout="auto"):
-    """{file name: text} for one model."""
+def render(model, form="auto", scalar="double", name=None, templates_dir=None, c4_layout="auto",
+           stvkc=None):
+    """{file name: text} for one model; stvkc lays out its tables (laid_out.find_stvkc)."""
     env = emit.environment(templates_dir or default_templates_dir())
-    ctx = context.build(model, form, scalar, name or model.name, c4_layout)
+    ctx = context.build(model, form, scalar, name or model.name, c4_layout, stvkc)
     files = {}
     for fname in forms.output_files(ctx["name"], ctx["form"], model.embed_mesh):
         files[fname] = env.get_template(context.template_of(fname, ctx["name"])).render(ctx)
@@ -229,6 +230,8 @@ def _main(argv, program):
     ap.add_argument("--c4-layout", choices=forms.C4_LAYOUTS, default="auto",
                     help="the table form's C4 layout (default auto: by r and scalar, where each is "
                          "measured fastest; the others are for comparing them)")
+    ap.add_argument("--stvkc", help="the stvkc binary that lays out the tables (`stvkc layout`; "
+                                    "default: $STVKC, the installed one, or stvkc on PATH)")
     ap.add_argument("--name", help="namespace stvk::models::NAME and file names (default: the "
                                    "model's name); lets two variants of one model share a program")
     ap.add_argument("--templates", help="the templates folder (default: beside the generator)")
@@ -265,8 +268,8 @@ def _main(argv, program):
         for warning in model.warnings:
             print(f"{program}: warning: {warning}", file=sys.stderr)
         files, ctx = render(model, args.form or model.form, args.scalar or model.scalar,
-                            args.name, args.templates, args.c4_layout)
-    except (model_file.ModelFileError, input_file.InputFileError) as e:
+                            args.name, args.templates, args.c4_layout, args.stvkc)
+    except (model_file.ModelFileError, input_file.InputFileError, laid_out.LayoutError) as e:
         print(f"{program}: error: {e}", file=sys.stderr)
         return 1
     except literals.LiteralError as e:

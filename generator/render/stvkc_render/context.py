@@ -13,6 +13,7 @@ Leave-out rules (only what the scene needs is emitted):
 import os
 
 from . import forms
+from . import laid_out
 from . import literals
 from . import solve
 
@@ -36,8 +37,14 @@ def scene_label(scene):
     return scene
 
 
-def build(model, form_requested, scalar, name, c4_layout="auto"):
+def build(model, form_requested, scalar, name, c4_layout="auto", stvkc=None):
+    """stvkc: the binary that lays out the tables and the surface (laid_out.find_stvkc)."""
     form, form_reason = forms.choose_form(form_requested, model.r)
+    # The C++ side lays out what has a layout: the tables, and a 3D mesh's boundary surface.
+    laid = None
+    if form == "table" or (model.embed_mesh and model.dim == 3):
+        layout = forms.choose_c4_layout(c4_layout, model.r, scalar) if form == "table" else None
+        laid = laid_out.run(model.path, scalar, layout, stvkc)
     lit = lambda x: literals.literal(x, scalar)
     explicit = model.beta == 0.0
     ctx = {
@@ -101,8 +108,7 @@ def build(model, form_requested, scalar, name, c4_layout="auto"):
             "basis_t": basis_t,
             "rest": [lit(v) for v in model.rest_positions],
             "elements": [str(v) for v in model.elements],
-            "surface": [str(v) for v in _boundary_triangles(model.elements)]
-            if model.dim == 3 else None,
+            "surface": [str(v) for v in laid["surface"]] if model.dim == 3 else None,
         }
     ctx["solve"] = (solve.written_out_solve(model.r)
                     if solve.needs_solve(model) and model.r <= solve.WRITTEN_OUT_SOLVE_MAX_R
@@ -110,29 +116,8 @@ def build(model, form_requested, scalar, name, c4_layout="auto"):
     if form == "unrolled":
         ctx["kernel"] = forms.unrolled_kernel(model, scalar)
     else:
-        ctx["kernel"] = forms.table_kernel(model, scalar, c4_layout)
+        ctx["kernel"] = forms.table_kernel(laid, model.r, scalar)
     return ctx
-
-
-def _boundary_triangles(tets):
-    """The faces of one tetrahedron only, outward, in stvk::boundary_surface<3>'s order (by sorted
-    vertex triple, ties by element order), flattened."""
-    faces = []
-    for e in range(len(tets) // 4):
-        a, b, c, d = tets[4 * e:4 * e + 4]
-        for f in ((a, c, b), (a, b, d), (a, d, c), (b, c, d)):
-            faces.append((tuple(sorted(f)), len(faces), f))
-    faces.sort()
-    out = []
-    i = 0
-    while i < len(faces):
-        j = i + 1
-        while j < len(faces) and faces[j][0] == faces[i][0]:
-            j += 1
-        if j - i == 1:
-            out.extend(faces[i][2])
-        i = j
-    return out
 
 
 def _basis_summary(basis):

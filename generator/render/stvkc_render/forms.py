@@ -6,7 +6,9 @@ table:    coefficient tables (alignas(64)) in a .cpp and loops of compile-time t
           vectorize: M3 as a sum of C3 columns; M4 as a sum of the rows of the full pair table
           while it fits in L1 (r <= DENSE_C4_MAX_R), above that one pass over the packed rows
           of its lower triangle, and where that no longer fits in L2 (r >= SYMMETRIC_C4_MIN_R)
-          the distinct entries of the fully symmetric C4 (runtime/stvk/symmetric_c4.hpp).
+          the distinct entries of the fully symmetric C4 (runtime/stvk/symmetric_c4.hpp). Which
+          layout is chosen here (choose_c4_layout); the tables are laid out in it by the C++ side
+          (`stvkc layout`, on runtime/stvk/table_layout.hpp) and only formatted here.
 auto:     unrolled for r <= AUTO_UNROLLED_MAX_R, table above. It depends on r only, so a build
           system can tell the output files before the precompute has run (see `--plan`).
 
@@ -37,7 +39,6 @@ DENSE_C4_MAX_R = 11
 # fused call on both layouts (docs/performance.md).
 SYMMETRIC_C4_MIN_R = {"double": 38, "float": 48}
 C4_LAYOUTS = ("auto", "full", "packed_triangle", "symmetric")
-CACHE_LINE = 64
 
 
 def pair_index(i, j):
@@ -149,57 +150,18 @@ def choose_c4_layout(requested, r, scalar):
     return "packed_triangle"
 
 
-def row_length(j, block):
-    """Numbers in a row over the indices 0..j of the symmetric layout: whole cache lines."""
-    return (j // block + 1) * block
-
-
-def symmetric_c4_rows(model, block, lit):
-    """The distinct C4_abcd, a <= b <= c <= d: for each pair (c, d) in order of c, then d, the
-    rows b = 0..c over a = 0..b, zero-padded to whole cache lines (stvk/table_layout.hpp). The
-    entry of a quadruple is the pair table's at (a, b), (c, d)."""
-    rows = []
-    for c in range(model.r):
-        for d in range(c, model.r):
-            cd = pair_index(c, d)
-            for b in range(c + 1):
-                row = [lit(model.C4[packed_index(pair_index(a, b), cd)]) for a in range(b + 1)]
-                rows.append(row + [lit(0.0)] * (row_length(b, block) - (b + 1)))
-    return rows
-
-
-def table_kernel(model, scalar, c4_layout="auto"):
-    """The coefficient tables of the table form, as C++ literals, laid out for the loops."""
-    r, P = model.r, model.num_pairs
-    width = 8 if scalar == "double" else 4
-    block = CACHE_LINE // width  # numbers per cache line
-    padded = -(-P // block) * block
+def table_kernel(laid, r, scalar):
+    """The table form's coefficient tables as C++ literals, row by row in the order the C++ side
+    laid them out (`stvkc layout`, stvk/table_layout.hpp), each row with its tag, which the
+    generated .cpp static_asserts against stvk/table_layout.hpp's order."""
     lit = lambda x: literals.literal(x, scalar)
-    zero = lit(0.0)
-    k0 = [lit(c) for c in upper_pairs(model.K0, r)] + [zero] * (padded - P)
-    # C3 transposed: row k holds column k of the (pairs x r) table, so M3 is r axpys over the
-    # pairs (contiguous, vectorizable without reassociating sums).
-    c3t = []
-    for k in range(r):
-        c3t.append([lit(model.C3[p * r + k]) for p in range(P)] + [zero] * (padded - P))
-    layout = choose_c4_layout(c4_layout, r, scalar)
-    if layout == "full":
-        # C4 in full: row s (= column s, the table is symmetric), zero-padded like K0 and C3.
-        c4 = [[lit(model.C4[packed_index(p, s)]) for s in range(P)] + [zero] * (padded - P)
-              for p in range(P)]
-    elif layout == "symmetric":
-        c4 = symmetric_c4_rows(model, block, lit)
-    else:
-        # C4: row p of the packed lower triangle (s <= p), padded with zeros to whole cache lines
-        # so every row starts on one, whether stvk::Pack is 32 or 64 bytes (AVX2 or AVX-512: no
-        # load crosses a line either way); the diagonal is halved because the one-pass kernel adds
-        # it twice (once in the row's dot product, once in its axpy). Halving is exact.
-        c4 = []
-        for p in range(P):
-            row = model.C4[p * (p + 1) // 2: p * (p + 1) // 2 + p + 1]
-            row = row[:p] + [row[p] / 2]
-            length = (p // block + 1) * block
-            c4.append([lit(c) for c in row] + [zero] * (length - (p + 1)))
-    return {"block": block, "padded": padded, "k0": k0, "c3t": c3t, "c4": c4,
-            "layout": layout,
-            "c4_size": sum(len(row) for row in c4), "terms": P * r + P * P + P}
+    tables = laid["tables"]
+    rows = lambda name: [[lit(x) for x in row] for row in tables[name].row_values()]
+    # RowTag's unset indices default to -1, so a tag lists only the ones it has.
+    tags = lambda name: ["{" + ", ".join(str(v) for v in tag if v >= 0) + "}"
+                         for tag, _, _ in tables[name].rows]
+    P = r * (r + 1) // 2
+    return {"layout": laid["c4_layout"], "padded": len(tables["k0"].numbers),
+            "k0": rows("k0")[0], "c3t": rows("c3t"), "c4": rows("c4"),
+            "c3t_tags": tags("c3t"), "c4_tags": tags("c4"),
+            "c4_size": len(tables["c4"].numbers), "terms": P * r + P * P + P}
