@@ -21,6 +21,7 @@
 // the batch entry runs each instance's arithmetic exactly as a single evaluation, with the
 // instance loop inside each pair's rows so that the table streams once for a group of them
 // (kBatchGroup).
+#include <array>
 #include <cstring>
 #include <type_traits>
 #include <utility>
@@ -50,6 +51,10 @@ struct SymmetricC4 {
   // so the rows j of one group j / kBlock have one length and hold whole Packs.
   static_assert(kBlock % W == 0);
   static constexpr int kGroups = (R + kBlock - 1) / kBlock;
+  // Here rather than TableLayout's: this struct names Unit, so the array has internal linkage and
+  // no other translation unit's copy (compiled for other vector options) can replace it.
+  static constexpr std::array<int, R + 1> kT3Columns = Sizes::t3_columns();
+  static STVK_INLINE int t3_offset(int j, int k) { return kT3Columns[k] + Sizes::row_offset(j); }
 
   // A batch runs its instances through the table in groups whose T fit in half of the core's
   // L2 together: with all of them at once, every instance's T left L2 at r >= 40 and a batch
@@ -150,7 +155,7 @@ struct SymmetricC4 {
       transposed_lane_sums<Scalar>(dots, sums);
       acc[g] += sums;
     });
-    Scalar* out = t.t3 + Sizes::t3_offset(c, d);
+    Scalar* out = t.t3 + t3_offset(c, d);
     for (int v = 0; v < G; ++v) store(out + v * W, acc[v]);
   }
 
@@ -161,8 +166,8 @@ struct SymmetricC4 {
                                   Terms& t, Pack* acc, Pack& dot) {
     const Scalar qb = t.q[b];
     const Scalar* below = t.q_below + Sizes::row_offset(b);
-    Scalar* bd = t.t3 + Sizes::t3_offset(b, d);
-    Scalar* bc = t.t3 + Sizes::t3_offset(b, c);
+    Scalar* bd = t.t3 + t3_offset(b, d);
+    Scalar* bc = t.t3 + t3_offset(b, c);
     dot = Pack{};
     static_for<g + 1>([&](auto vi) STVK_INLINE_LAMBDA {
       constexpr int v = vi;
@@ -217,7 +222,7 @@ struct SymmetricC4 {
       const int k_end = k0 + W < R ? k0 + W : R;
       Pack dots[W];
       for (int k = k0; k < k_end; ++k) {
-        const Scalar* row = t.t3 + Sizes::t3_offset(j, k);
+        const Scalar* row = t.t3 + t3_offset(j, k);
         const Scalar qk = t.q[k];
         Scalar* mk = t.m4_rows + Sizes::row_offset(k);
         Pack dot = {};

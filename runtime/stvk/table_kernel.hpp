@@ -111,10 +111,14 @@ struct TableKernel {
   // first evaluation and kept for its later ones (a thread_local of that size would sit in every
   // thread's static TLS, evaluating or not). The kernel calls none of its caller's code, so one
   // evaluation at a time per thread uses it.
+  struct DeleteTerms {
+    void operator()(Terms* terms) const { delete terms; }
+  };
   template <class F>
   static void with_terms(F&& f) {
     if constexpr (Layout == C4Layout::symmetric) {
-      static thread_local std::unique_ptr<Terms> terms;
+      // The deleter names Unit, so the unique_ptr's code has internal linkage like the kernel's.
+      static thread_local std::unique_ptr<Terms, DeleteTerms> terms;
       if (!terms) terms.reset(new Terms);
       f(*terms);
     } else {

@@ -155,12 +155,15 @@ struct TableLayout {
   // i = 0..j over row_length(j) numbers: row (j, k) starts at t3_offset(j, k).
   static constexpr int t3_offset(int j, int k) { return kT3Columns[k] + row_offset(j); }
 
- private:
+  // Where T's rows over each k start (k = 0..R); stvk::detail::SymmetricC4 keeps its own copy of
+  // the array, which names its Unit, so no weak symbol of it is shared between translation units.
   static constexpr std::array<int, R + 1> t3_columns() {
     std::array<int, R + 1> start{};
     for (int k = 0; k < R; ++k) start[k + 1] = start[k] + row_offset(k + 1);
     return start;
   }
+
+ private:
   static constexpr std::array<int, R + 1> kT3Columns = t3_columns();
 
  public:
