@@ -302,7 +302,8 @@ TEST_F(Cli, UnknownCommandExitsWithTwo) {
   const RunResult r = stvkc("frobnicate " + quote(kCantilever));
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("stvkc: unknown command 'frobnicate'"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("modes, precompute, generate, report, static, simulate"), std::string::npos)
+  EXPECT_NE(r.err.find("modes, precompute, generate, layout, report, static, simulate"),
+            std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("Run 'stvkc --help'"), std::string::npos) << r.err;
 }
