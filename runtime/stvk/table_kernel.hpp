@@ -38,6 +38,7 @@ namespace stvk {
 template <class Scalar, int R, C4Layout Layout, class Unit>
 struct TableKernel {
   using Sizes = TableLayout<Scalar, R>;
+  static constexpr C4Layout kLayout = Layout;
   static constexpr int kPairs = Sizes::kPairs;
   static constexpr int kBlock = Sizes::kBlock;
   static constexpr int kPairsPadded = Sizes::kPairsPadded;
@@ -110,10 +111,14 @@ struct TableKernel {
   // first evaluation and kept for its later ones (a thread_local of that size would sit in every
   // thread's static TLS, evaluating or not). The kernel calls none of its caller's code, so one
   // evaluation at a time per thread uses it.
+  struct DeleteTerms {
+    void operator()(Terms* terms) const { delete terms; }
+  };
   template <class F>
   static void with_terms(F&& f) {
     if constexpr (Layout == C4Layout::symmetric) {
-      static thread_local std::unique_ptr<Terms> terms;
+      // The deleter names Unit, so the unique_ptr's code has internal linkage like the kernel's.
+      static thread_local std::unique_ptr<Terms, DeleteTerms> terms;
       if (!terms) terms.reset(new Terms);
       f(*terms);
     } else {
@@ -180,7 +185,7 @@ struct TableKernel {
     // not tell how far it runs and warned (-Waggressive-loop-optimizations).
     constexpr int kGrouped = kPairs / 4 * 4;
     for (int p = 0; p < kGrouped; p += 4) {
-      const int length = (p / kBlock + 1) * kBlock;
+      const int length = Sizes::row_length(p);
       const Scalar* r0 = row;
       const Scalar* r1 = r0 + length;
       const Scalar* r2 = r1 + length;
@@ -216,7 +221,7 @@ struct TableKernel {
       row += 4 * length;
     }
     for (int p = kGrouped; p < kPairs; ++p) {
-      const int length = (p / kBlock + 1) * kBlock;
+      const int length = Sizes::row_length(p);
       for (int n = 0; n < count; ++n) {
         const Scalar* z = terms[n].z;
         Scalar* m4 = terms[n].m4;
