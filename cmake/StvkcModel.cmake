@@ -1,7 +1,7 @@
 # stvk_add_model: a scene (or a model file) in, a library of generated C++ out.
 #
-#   stvk_add_model(<target> SCENE <scene.toml> [FORM auto|unrolled|table] [SCALAR double|float]
-#                  [SIZE <r>] [NAME <name>] [C4_LAYOUT auto|full|packed_triangle|symmetric])
+#   stvk_add_model(<target> SCENE <scene.toml> [FORM <form>] [SCALAR <scalar>] [SIZE <r>]
+#                  [NAME <name>] [C4_LAYOUT <layout>])
 #   stvk_add_model(<target> MODEL <model.json> [FORM ...] [SCALAR ...] [SIZE <r>] [NAME <name>])
 #
 # At build time `stvkc precompute <scene> -o <bindir>/<target>/<name>.json` writes the model file
@@ -17,6 +17,10 @@
 # so the set of output files is known before anything runs. C4_LAYOUT picks the table form's C4
 # layout (default auto: the renderer's choice by r and scalar); the others are for benchmarks that
 # compare them.
+#
+# FORM, SCALAR and C4_LAYOUT take the renderer's choices (the schema's codegen.form and
+# codegen.scalar, schema/settings.toml; forms.C4_LAYOUTS): the configure-time plan checks them,
+# so a typo fails here, with the allowed values, and no list is kept in this file.
 #
 # STVKC_KERNEL_OPTIONS, when set, are compile options for the emitted .cpp alone, where the table
 # kernels are: the stvkc build sets -mavx512f there on a machine that has it (its own code is built
@@ -39,6 +43,13 @@ if(NOT DEFINED STVKC_RENDER_SCRIPT)
   get_filename_component(_stvkc_root "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
   set(STVKC_RENDER_SCRIPT "${_stvkc_root}/generator/render")
   set(STVKC_TEMPLATES_DIR "${_stvkc_root}/templates")
+endif()
+# The settings schema the renderer reads: beside its package in an install, else the tree's.
+if(EXISTS "${STVKC_RENDER_SCRIPT}/stvkc_render/settings.toml")
+  set(STVKC_SCHEMA_FILE "${STVKC_RENDER_SCRIPT}/stvkc_render/settings.toml")
+else()
+  get_filename_component(STVKC_SCHEMA_FILE "${STVKC_RENDER_SCRIPT}/../../schema/settings.toml"
+                         ABSOLUTE)
 endif()
 if(NOT DEFINED STVKC_PYTHON)
   if(NOT Python3_EXECUTABLE)
@@ -64,16 +75,6 @@ function(stvk_add_model target)
   if((ARG_SCENE AND ARG_MODEL) OR (NOT ARG_SCENE AND NOT ARG_MODEL))
     message(FATAL_ERROR "${_where}: give exactly one of SCENE <scene.toml> or MODEL <model.json>")
   endif()
-  if(ARG_FORM AND NOT ARG_FORM MATCHES "^(auto|unrolled|table)$")
-    message(FATAL_ERROR "${_where}: FORM is '${ARG_FORM}', expected auto, unrolled or table")
-  endif()
-  if(ARG_SCALAR AND NOT ARG_SCALAR MATCHES "^(double|float)$")
-    message(FATAL_ERROR "${_where}: SCALAR is '${ARG_SCALAR}', expected double or float")
-  endif()
-  if(ARG_C4_LAYOUT AND NOT ARG_C4_LAYOUT MATCHES "^(auto|full|packed_triangle|symmetric)$")
-    message(FATAL_ERROR "${_where}: C4_LAYOUT is '${ARG_C4_LAYOUT}', expected auto, full, "
-                        "packed_triangle or symmetric")
-  endif()
   if(ARG_SIZE AND NOT ARG_SIZE MATCHES "^[1-9][0-9]*$")
     message(FATAL_ERROR "${_where}: SIZE is '${ARG_SIZE}', expected a whole number >= 1")
   endif()
@@ -95,11 +96,16 @@ function(stvk_add_model target)
     message(FATAL_ERROR "${_where}: ${_input} does not exist")
   endif()
 
-  # The plan: name, resolved form, input files and outputs, from the renderer itself.
-  set(_plan_args --plan "${_input}")
-  if(ARG_FORM)
-    list(APPEND _plan_args --form "${ARG_FORM}")
-  endif()
+  # The plan: name, resolved form, input files and outputs, from the renderer itself. It checks
+  # FORM, SCALAR and C4_LAYOUT against the renderer's choices.
+  set(_plan_args --plan "${_input}" --program "${_where}")
+  foreach(_option FORM SCALAR C4_LAYOUT)
+    if(ARG_${_option})
+      string(TOLOWER "${_option}" _flag)
+      string(REPLACE "_" "-" _flag "${_flag}")
+      list(APPEND _plan_args --${_flag} "${ARG_${_option}}")
+    endif()
+  endforeach()
   if(ARG_SIZE)
     list(APPEND _plan_args --size "${ARG_SIZE}")
   endif()
@@ -109,16 +115,17 @@ function(stvk_add_model target)
   execute_process(COMMAND "${STVKC_PYTHON}" "${STVKC_RENDER_SCRIPT}" ${_plan_args}
                   OUTPUT_VARIABLE _plan ERROR_VARIABLE _plan_err RESULT_VARIABLE _plan_rc)
   if(NOT _plan_rc EQUAL 0)
-    message(FATAL_ERROR "${_where}: ${_plan_err}")
+    message(FATAL_ERROR "${_plan_err}")  # it starts with ${_where}
   endif()
   foreach(_key name form depends outputs)
     string(REGEX MATCH "(^|\n)${_key}=([^\n]*)" _m "${_plan}")
     set(_${_key} "${CMAKE_MATCH_2}")
   endforeach()
-  # Re-plan when the scene changes (its name, form or mesh may have changed), or the rule that
-  # resolves the form.
+  # Re-plan when the scene changes (its name, form or mesh may have changed), the rule that
+  # resolves the form, or the schema (its defaults and choices).
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-                                        "${_input}" "${STVKC_RENDER_SCRIPT}/stvkc_render/forms.py")
+                                        "${_input}" "${STVKC_RENDER_SCRIPT}/stvkc_render/forms.py"
+                                        "${STVKC_SCHEMA_FILE}")
 
   set(_dir "${CMAKE_CURRENT_BINARY_DIR}/${target}")
   set(_json "${_dir}/${_name}.json")
@@ -169,15 +176,13 @@ function(stvk_add_model target)
     list(APPEND _render_args --c4-layout "${ARG_C4_LAYOUT}")
   endif()
   file(GLOB _templates CONFIGURE_DEPENDS "${STVKC_TEMPLATES_DIR}/*.j2")
-  # The name lists and the scene defaults are generator/common/cxx_keywords.inc (and
-  # cxx_taken_names.inc) and
-  # generator/scene/scene_defaults.inc in the source tree and copies inside the package in an
-  # install (the C++ side includes them, the renderer parses them).
+  # The name lists are generator/common/cxx_keywords.inc (and cxx_taken_names.inc) and the
+  # settings schema/settings.toml in the source tree, copies inside the package in an install
+  # (the C++ side includes or compiles them, the renderer parses them).
   file(GLOB _render_sources CONFIGURE_DEPENDS "${STVKC_RENDER_SCRIPT}/*.py"
        "${STVKC_RENDER_SCRIPT}/stvkc_render/*.py" "${STVKC_RENDER_SCRIPT}/stvkc_render/*.inc"
        "${STVKC_RENDER_SCRIPT}/../common/cxx_keywords.inc"
-       "${STVKC_RENDER_SCRIPT}/../common/cxx_taken_names.inc"
-       "${STVKC_RENDER_SCRIPT}/../scene/scene_defaults.inc")
+       "${STVKC_RENDER_SCRIPT}/../common/cxx_taken_names.inc" "${STVKC_SCHEMA_FILE}")
   add_custom_command(
     OUTPUT ${_outputs}
     COMMAND "${STVKC_PYTHON}" "${STVKC_RENDER_SCRIPT}" ${_render_args}
@@ -228,10 +233,11 @@ if(PROJECT_NAME STREQUAL "stvkc" AND CMAKE_CURRENT_LIST_DIR STREQUAL "${PROJECT_
     install(DIRECTORY "${PROJECT_SOURCE_DIR}/generator/render/"
             DESTINATION "${_share}/render" FILES_MATCHING PATTERN "*.py"
             PATTERN "__pycache__" EXCLUDE)
-    # The data files the C++ side includes and the renderer parses (one list, one set of defaults).
+    # The data files the C++ side includes (or compiles) and the renderer parses: one list of
+    # names, one schema of settings.
     install(FILES "${PROJECT_SOURCE_DIR}/generator/common/cxx_keywords.inc"
                   "${PROJECT_SOURCE_DIR}/generator/common/cxx_taken_names.inc"
-                  "${PROJECT_SOURCE_DIR}/generator/scene/scene_defaults.inc"
+                  "${PROJECT_SOURCE_DIR}/schema/settings.toml"
             DESTINATION "${_share}/render/stvkc_render")
     install(DIRECTORY "${PROJECT_SOURCE_DIR}/templates/" DESTINATION "${_share}/templates"
             FILES_MATCHING PATTERN "*.j2")

@@ -30,6 +30,23 @@ function(stvkc_add_stage stage)
 endfunction()
 
 stvkc_add_stage(common PUBLIC fmt::fmt)
+# The settings schema (docs/schema.md): schema/settings.toml becomes schema/settings.hpp here, at
+# configure time, so every reader compiles against the file as it is; a change re-configures.
+# The runtime's header is committed (the runtime is a plain folder of headers that apps and
+# `stvkc report` include without this build), and configuring refuses a stale one.
+set(_stvkc_schema_include "${CMAKE_CURRENT_BINARY_DIR}/schema_include")
+execute_process(
+  COMMAND "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/schema/gen_schema.py"
+          --cxx "${_stvkc_schema_include}/schema/settings.hpp"
+          --check-runtime "${PROJECT_SOURCE_DIR}/runtime/stvk/settings_schema.hpp"
+  RESULT_VARIABLE _stvkc_schema_rc ERROR_VARIABLE _stvkc_schema_err OUTPUT_QUIET)
+if(NOT _stvkc_schema_rc EQUAL 0)
+  message(FATAL_ERROR "${_stvkc_schema_err}")
+endif()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             "${PROJECT_SOURCE_DIR}/schema/settings.toml" "${PROJECT_SOURCE_DIR}/schema/gen_schema.py"
+             "${CMAKE_CURRENT_SOURCE_DIR}/render/stvkc_render/schema.py")
+target_include_directories(stvkc_common PUBLIC $<BUILD_INTERFACE:${_stvkc_schema_include}>)
 # Companions found at run time (common/tool_paths.cpp): the renderer runs on the interpreter that
 # has Jinja2 (scripts/build.sh picks it); `stvkc report` compiles generated code with this
 # compiler against the runtime and Eigen. Only paths: common itself does not use Eigen.

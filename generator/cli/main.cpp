@@ -18,12 +18,18 @@
 
 #include "cli/commands.hpp"
 #include "report/report_bases.hpp"
+#include "schema/settings.hpp"
 
 namespace {
 
 using namespace stvkc;
 
 constexpr int kBadUsage = 2;
+
+// A choice of schema/settings.toml, as CLI11 checks it: one of the setting's values.
+CLI::IsMember one_of(const schema::Setting<std::string_view>& s) {
+  return CLI::IsMember(std::vector<std::string>(s.values.begin(), s.values.end()));
+}
 
 // Checks a whole number >= min on the text as typed, before CLI11 converts it, so "2.5", "4x"
 // and "four" are refused with one message instead of being truncated or wrapped around.
@@ -123,10 +129,10 @@ Command add_generate(CLI::App& parent) {
   // The renderer's choices, checked here so a typo is a usage error before Python starts.
   c.app->add_option("--form", a->form, "the kernel form (default: the model's codegen.form)")
       ->type_name("FORM")
-      ->check(CLI::IsMember({"auto", "unrolled", "table"}));
+      ->check(one_of(schema::codegen_form));
   c.app->add_option("--scalar", a->scalar, "the scalar type (default: the model's codegen.scalar)")
       ->type_name("SCALAR")
-      ->check(CLI::IsMember({"double", "float"}));
+      ->check(one_of(schema::codegen_scalar));
   c.app
       ->add_option("--name", a->name,
                    "namespace stvk::models::NAME and file names (default: the model's name)")

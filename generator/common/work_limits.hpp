@@ -1,17 +1,14 @@
 #pragma once
-// Upper limits on the work one command may start, so that a typo (steps = 1e9, newton_iterations =
-// 1000000000, --size 300) is a message naming the limit instead of hours of computing or an
-// allocation that fails after minutes. docs/limits.md lists them with the settings that raise
-// them; the model readers (both languages) apply the same integer limits as the scene reader.
+// Upper limits on the work one command may start, so that a typo (--size 300, a huge mesh) is a
+// message naming the limit instead of hours of computing or an allocation that fails after
+// minutes. docs/limits.md lists them with the settings that raise them. The limits of the scene's
+// and the model's settings (integrator.steps at most 10'000'000, newton_iterations at most 100,
+// ...) are their ranges in schema/settings.toml.
 #include <cstdint>
 #include <string>
 
 namespace stvkc {
 
-inline constexpr int kMaxSteps = 10'000'000;
-inline constexpr int kMaxNewtonIterations = 100;       // integrator.newton_iterations (reduced)
-inline constexpr int kMaxFullNewtonIterations = 1000;  // integrator.max_newton_iterations
-inline constexpr int kMaxSubsteps = 1024;              // integrator.max_substeps (safe step)
 // Nesting of Vega *INCLUDE files: a real mesh includes a file or two; deeper is a mistake (a file
 // that includes itself under another name ends here too, after the cycle check).
 inline constexpr int kMaxIncludeDepth = 16;

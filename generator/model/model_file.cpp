@@ -24,8 +24,8 @@
 #include "common/input_file.hpp"
 #include "common/pairs.hpp"
 #include "common/sha256.hpp"
-#include "common/work_limits.hpp"
 #include "scene/scene.hpp"
+#include "schema/settings.hpp"
 
 namespace stvkc {
 
@@ -118,8 +118,8 @@ void write_model(const ReducedModel& m, const std::filesystem::path& header) {
   std::filesystem::path payload = header;
   payload.replace_extension(".bin");
   Json j;
-  j["format"] = "stvkc-model";
-  j["format_version"] = kModelFormatVersion;
+  j["format"] = schema::kModelFormat;
+  j["format_version"] = schema::kModelFormatVersion;
   j["name"] = m.name;
   j["dim"] = m.dim;
   j["r"] = r;
@@ -197,9 +197,9 @@ class ModelReader {
                                                          Json&) {
         const bool opens =
             event == Json::parse_event_t::object_start || event == Json::parse_event_t::array_start;
-        if (opens && depth + 1 > kMaxHeaderDepth)
+        if (opens && depth + 1 > schema::kMaxHeaderDepth)
           fail("{}: the header nests deeper than {} levels; it is not a model header", file_,
-               kMaxHeaderDepth);
+               schema::kMaxHeaderDepth);
         return true;
       };
       j_ = Json::parse(text, depth_limit);
@@ -209,19 +209,20 @@ class ModelReader {
     } catch (const nlohmann::json::exception& e) {  // e.g. a number too large for a double
       fail("{}: not a valid model header ({}); re-run stvkc precompute", file_, e.what());
     }
-    if (!j_.is_object() || !j_.contains("format") || j_["format"] != "stvkc-model")
-      fail("{}: not an stvkc model file (no \"format\": \"stvkc-model\")", file_);
+    if (!j_.is_object() || !j_.contains("format") || j_["format"] != schema::kModelFormat)
+      fail("{}: not an stvkc model file (no \"format\": \"{}\")", file_, schema::kModelFormat);
     const int version = get<int>(j_, "format_version");
-    if (version != kModelFormatVersion && version != 1)
+    const auto& versions = schema::kModelVersionsRead;
+    if (std::find(versions.begin(), versions.end(), version) == versions.end())
       fail(
-          "{}: model format version {}, but this stvkc reads versions 1 and {}; re-run stvkc "
+          "{}: model format version {}, but this stvkc reads versions {}; re-run stvkc "
           "precompute with this version",
-          file_, version, kModelFormatVersion);
-    if (version == 1)
+          file_, version, fmt::join(versions, " and "));
+    if (version < schema::header_sha256.since)
       fmt::print(stderr,
-                 "stvkc: warning: {}: model format version 1 has no header digest, so edits to "
+                 "stvkc: warning: {}: model format version {} has no header digest, so edits to "
                  "its header go unnoticed; re-run stvkc precompute to write version {}\n",
-                 file_, kModelFormatVersion);
+                 file_, version, schema::kModelFormatVersion);
     else
       check_header_digest(text);
   }
@@ -271,26 +272,30 @@ class ModelReader {
       fail("{}: key '{}' has the wrong type ({})", file_, path_to(v), v.type_name());
     }
   }
-  // An integer key in [lo, hi].
+  // A setting of schema/settings.toml, of its type and in its range; an optional one that the
+  // file lacks is its default. `bound` is the value of the setting's lo_key or hi_key sibling.
   template <typename T>
-  T get_in(const Json& obj, const char* key, T lo, T hi) const {
-    const T v = get<T>(obj, key);
-    if (v < lo || v > hi)
-      fail("{}: key '{}' = {}, out of range ({} to {})", file_, path_to(obj[key]), v, lo, hi);
+  T read(const Json& obj, const schema::Setting<T>& s, double bound = NAN) const {
+    const std::string key(s.leaf);
+    if (s.optional && obj.is_object() && !obj.contains(key)) return s.default_value;
+    const T v = get<T>(obj, key.c_str());
+    if constexpr (std::is_same_v<T, int>) {
+      if (!s.admits(v, bound))
+        fail("{}: key '{}' = {}, expected an integer {}", file_, path_to(obj[key]), v, s.expected);
+    } else if constexpr (std::is_same_v<T, double>) {
+      if (!s.admits(v, bound))
+        fail("{}: key '{}' = {}, expected a finite number {}", file_, path_to(obj[key]), v,
+             s.expected);
+    }
     return v;
   }
-  // A finite number key; `ok` states the range, `expected` says it in the message.
-  template <typename Ok>
-  double number(const Json& obj, const char* key, Ok ok, const char* expected) const {
-    const double v = get<double>(obj, key);
-    if (!std::isfinite(v) || !ok(v))
-      fail("{}: key '{}' = {}, expected a finite number{}", file_, path_to(obj[key]), v, expected);
-    return v;
+  std::string read(const Json& obj, const schema::Setting<std::string_view>& s) const {
+    const std::string key(s.leaf);
+    if (s.optional && obj.is_object() && !obj.contains(key)) return std::string(s.default_value);
+    return s.values.empty() ? get<std::string>(obj, key.c_str())
+                            : choice(obj, key.c_str(), s.values);
   }
-  double number(const Json& obj, const char* key) const {
-    return number(
-        obj, key, [](double) { return true; }, "");
-  }
+
   std::string choice(const Json& obj, const char* key,
                      std::initializer_list<std::string_view> allowed) const {
     return choice<std::initializer_list<std::string_view>>(obj, key, allowed);
@@ -379,7 +384,7 @@ class ModelReader {
         fail("{}: array '{}' is {}, not an object with offset, dtype and shape", file_, item.key(),
              a.type_name());
       const auto offset = get<std::uint64_t>(a, "offset");
-      const std::string dtype = choice(a, "dtype", {"f64", "i32"});
+      const std::string dtype = read(a, schema::payload_arrays_dtype);
       const Json& s = array(a, "shape");
       std::vector<long> shape;
       for (const Json& extent : s) shape.push_back(as<long>(extent));
@@ -511,78 +516,63 @@ ReducedModel read_model(const std::filesystem::path& header) {
   ModelReader rd(header);
   const std::string file = header.string();
   const Json& j = rd.root();
-  constexpr int kMaxInt = std::numeric_limits<int>::max();
   ReducedModel m;
-  m.name = rd.get<std::string>(j, "name");
+  m.name = rd.read(j, schema::name);
   if (const NameProblem problem = check_cxx_name(m.name); problem != NameProblem::None)
     fail("{}: name '{}' {}; rename the scene", file, m.name, name_problem_text(problem));
-  m.dim = rd.get_in<int>(j, "dim", 2, 3);
-  m.r = rd.get_in<int>(j, "r", 1, kMaxReducedSize);
+  m.dim = rd.read(j, schema::dim);
+  m.r = rd.read(j, schema::r);
   const int r = m.r, P = m.num_pairs();
-  m.provenance.scene = rd.get<std::string>(j, "scene");
-  m.mass_identity = rd.get<bool>(j, "mass_identity");
+  m.provenance.scene = rd.read(j, schema::scene);
+  m.mass_identity = rd.read(j, schema::mass_identity);
   const Json& damping = rd.object(j, "damping");
-  const auto nonneg = [](double v) { return v >= 0; };
-  m.damping.mass = rd.number(damping, "mass", nonneg, " >= 0");
-  m.damping.stiffness = rd.number(damping, "stiffness", nonneg, " >= 0");
+  m.damping.mass = rd.read(damping, schema::damping_mass);
+  m.damping.stiffness = rd.read(damping, schema::damping_stiffness);
   const Json& in = rd.object(j, "integrator");
-  m.integrator.dt = rd.number(
-      in, "dt", [](double v) { return v > 0; }, " > 0");
-  m.integrator.steps = rd.get_in<int>(in, "steps", 0, kMaxSteps);
-  m.integrator.beta = rd.number(
-      in, "beta", [](double v) { return v >= 0 && v <= 0.5; }, " in [0, 0.5]");
-  m.integrator.gamma = rd.number(
-      in, "gamma", [](double v) { return v > 0; }, " > 0");
-  m.integrator.newton_iterations = rd.get_in<int>(in, "newton_iterations", 1, kMaxNewtonIterations);
-  // The safe step's budget: absent from model files written before it (defaults then).
-  if (in.contains("on_failure"))
-    m.integrator.on_failure = rd.choice(in, "on_failure", {"keep", "retry", "substep"});
-  if (in.contains("retry_iterations"))
-    m.integrator.retry_iterations = rd.get_in<int>(in, "retry_iterations", 1, kMaxNewtonIterations);
-  if (in.contains("max_substeps"))
-    m.integrator.max_substeps = rd.get_in<int>(in, "max_substeps", 1, kMaxSubsteps);
-  if (in.contains("energy_tolerance"))
-    m.integrator.energy_tolerance = rd.number(
-        in, "energy_tolerance", [](double v) { return v >= 1; }, " >= 1");
+  m.integrator.dt = rd.read(in, schema::integrator_dt);
+  m.integrator.steps = rd.read(in, schema::integrator_steps);
+  m.integrator.beta = rd.read(in, schema::integrator_beta);
+  m.integrator.gamma = rd.read(in, schema::integrator_gamma);
+  m.integrator.newton_iterations = rd.read(in, schema::integrator_newton_iterations);
+  m.integrator.on_failure = rd.read(in, schema::integrator_on_failure);
+  m.integrator.retry_iterations = rd.read(in, schema::integrator_retry_iterations);
+  m.integrator.max_substeps = rd.read(in, schema::integrator_max_substeps);
+  m.integrator.energy_tolerance = rd.read(in, schema::integrator_energy_tolerance);
   const Json& cg = rd.object(j, "codegen");
-  m.codegen.scalar = rd.choice(cg, "scalar", {"double", "float"});
-  m.codegen.form = rd.choice(cg, "form", {"auto", "unrolled", "table"});
-  m.codegen.embed_mesh = rd.get<bool>(cg, "embed_mesh");
+  m.codegen.scalar = rd.read(cg, schema::codegen_scalar);
+  m.codegen.form = rd.read(cg, schema::codegen_form);
+  m.codegen.embed_mesh = rd.read(cg, schema::codegen_embed_mesh);
   std::vector<std::string> load_arrays;
   for (const Json& load : rd.array(j, "loads")) {
     ReducedLoad rl;
-    rl.kind = parse_kind(rd.choice(load, "kind", kLoadKindNames));
-    rl.start = rd.number(load, "start");
-    const Json& end = rd.at(load, "end");
-    const double start = rl.start;
-    rl.end = end.is_null()
-                 ? std::numeric_limits<double>::infinity()
-                 : rd.number(
-                       load, "end", [&](double v) { return v >= start; }, " >= start (or null)");
-    load_arrays.push_back(rd.get<std::string>(load, "array"));
+    rl.kind = parse_kind(rd.read(load, schema::loads_kind));
+    rl.start = rd.read(load, schema::loads_start);
+    // null: the load never ends.
+    const bool never = rd.at(load, "end").is_null();
+    rl.end = never ? std::numeric_limits<double>::infinity()
+                   : rd.read(load, schema::loads_end, rl.start);
+    load_arrays.push_back(rd.read(load, schema::loads_array));
     m.loads.push_back(std::move(rl));
   }
   const Json& basis = rd.object(j, "basis");
-  m.basis.kind = rd.choice(basis, "kind", {"modes", "modal_derivatives", "file"});
-  m.basis.linear_modes = rd.get<int>(basis, "linear_modes");
-  m.basis.modal_derivatives = rd.get<bool>(basis, "modal_derivatives");
-  m.basis.size = rd.get<int>(basis, "size");
-  // Optional: files written before basis.load_vectors existed have none.
-  if (basis.is_object() && basis.contains("load_vectors"))
-    m.basis.load_vectors = rd.get_in<int>(basis, "load_vectors", 0, r);
+  m.basis.kind = rd.read(basis, schema::basis_kind);
+  m.basis.linear_modes = rd.read(basis, schema::basis_linear_modes_used);
+  m.basis.modal_derivatives = rd.read(basis, schema::basis_modal_derivatives);
+  m.basis.size = rd.read(basis, schema::basis_size_used);
+  m.basis.load_vectors = rd.read(basis, schema::basis_load_vector_count, r);
   const auto freqs = rd.get<std::vector<double>>(basis, "frequencies_hz");
   m.basis.frequencies_hz =
       Eigen::Map<const Eigen::VectorXd>(freqs.data(), static_cast<long>(freqs.size()));
   const Json& mesh = rd.object(j, "mesh");
-  const long nv = rd.get_in<int>(mesh, "num_vertices", 0, kMaxInt);
-  const long ne = rd.get_in<int>(mesh, "num_elements", 0, kMaxInt);
-  const long nf = rd.get_in<int>(mesh, "num_fixed_dofs", 0, kMaxInt);
+  const long nv = rd.read(mesh, schema::mesh_num_vertices);
+  const long ne = rd.read(mesh, schema::mesh_num_elements);
+  const long nf = rd.read(mesh, schema::mesh_num_fixed_dofs);
   const Json& prov = rd.object(j, "provenance");
-  rd.get<std::string>(prov, "tool");
-  m.provenance.tool_version = rd.get<std::string>(prov, "tool_version");
-  m.provenance.scene_sha256 = rd.get<std::string>(prov, "scene_sha256");
-  m.provenance.mesh_sha256 = rd.get<std::string>(prov, "mesh_sha256");
-  m.provenance.mesh_file = rd.get<std::string>(prov, "mesh_file");
+  rd.read(prov, schema::provenance_tool);
+  m.provenance.tool_version = rd.read(prov, schema::provenance_tool_version);
+  m.provenance.scene_sha256 = rd.read(prov, schema::provenance_scene_sha256);
+  m.provenance.mesh_sha256 = rd.read(prov, schema::provenance_mesh_sha256);
+  m.provenance.mesh_file = rd.read(prov, schema::provenance_mesh_file);
 
   rd.read_payload(header);
   m.K0 = rd.f64("K0", r, r);

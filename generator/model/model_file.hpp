@@ -8,13 +8,8 @@
 
 namespace stvkc {
 
-// Version 2 added header_sha256; version 1 files are still read, with a warning.
-inline constexpr int kModelFormatVersion = 2;
-// The largest r either reader takes (C4 alone holds ~1.3e11 numbers at r = 1000).
-inline constexpr int kMaxReducedSize = 1000;
-// A model header nests four levels deep; deeper JSON is refused while it is parsed, before it is
-// built (the renderer's reader has the same limit).
-inline constexpr int kMaxHeaderDepth = 64;
+// The format's version, the versions read, the largest r and the header's nesting limit are
+// schema/settings.toml's (schema/settings.hpp), as is every key's type and range.
 
 // Writes header.json and, beside it, the payload named after it (header "x.json" → "x.bin").
 void write_model(const ReducedModel& model, const std::filesystem::path& header);

@@ -10,14 +10,11 @@
 #include <string_view>
 #include <vector>
 
+#include "schema/settings.hpp"
+
 namespace stvkc {
 
-// Defaults the renderer's build-time plan reads too (scene_defaults.inc says why).
-namespace scene_defaults {
-#define STVKC_SCENE_DEFAULT(type, name, value) inline constexpr type name = value;
-#include "scene/scene_defaults.inc"
-#undef STVKC_SCENE_DEFAULT
-}  // namespace scene_defaults
+// Every default below is schema/settings.toml's (docs/schema.md), which the renderer reads too.
 
 // Axis-aligned selection box; unset bounds are open. Inclusive, with a tolerance relative to the
 // mesh size (see select_vertices).
@@ -42,9 +39,9 @@ enum class Plane { Stress, Strain };
 struct Material {
   double youngs_modulus = 0.0;  // Pa
   double poisson_ratio = 0.0;
-  double density = 0.0;  // kg/m^3
-  Plane plane = Plane::Stress;
-  double thickness = 1.0;  // m, 2D only
+  double density = 0.0;         // kg/m^3
+  Plane plane = Plane::Stress;  // the schema's material.plane default (static_assert below)
+  double thickness = schema::material_thickness.default_value;  // m, 2D only
   // Where the scene gave plane and thickness (0: not given), to refuse them on a 3D mesh.
   int plane_line = 0;
   int thickness_line = 0;
@@ -66,24 +63,28 @@ struct Load {
   Eigen::VectorXd value;  // acceleration (gravity), traction (force/area) or force (point)
   int value_line = 0;     // of the value's key in the scene file, for messages
   VertexSelector where;   // traction and point loads
-  double start = 0.0;
-  double end = std::numeric_limits<double>::infinity();
+  double start = schema::loads_start.default_value;
+  double end = std::numeric_limits<double>::infinity();  // never ends
   bool active(double t) const { return t >= start && t <= end; }
 };
 
-// How scene files and model files spell each Load::Kind, indexed by it: the one table that the
-// scene parser, the model writer and the model reader use, so that a kind has one spelling.
-inline constexpr std::array<std::string_view, 3> kLoadKindNames = {"gravity", "traction", "point"};
+// How scene files and model files spell each Load::Kind, indexed by it: the schema's
+// loads[].kind values, which the scene parser, the model writer and both model readers use.
+inline constexpr auto& kLoadKindNames = schema::loads_kind_values;
 static_assert(kLoadKindNames.size() == static_cast<std::size_t>(Load::Kind::Point) + 1,
-              "a name for every Load::Kind");
+              "a name in schema/settings.toml for every Load::Kind, in its order");
+static_assert(schema::material_plane_values[0] == "stress" &&
+                  schema::material_plane_values[1] == "strain",
+              "Plane's order is the schema's material.plane values");
+static_assert(schema::material_plane.default_value == "stress", "Material::plane's default");
 
 constexpr std::string_view load_kind_name(Load::Kind kind) {
   return kLoadKindNames[static_cast<std::size_t>(kind)];
 }
 
 // The key of each kind's vector, indexed by it: what the parser reads and messages name.
-inline constexpr std::array<std::string_view, 3> kLoadValueKeys = {"acceleration", "traction",
-                                                                   "force"};
+inline constexpr std::array<std::string_view, 3> kLoadValueKeys = {
+    schema::loads_acceleration.leaf, schema::loads_traction.leaf, schema::loads_force.leaf};
 
 constexpr std::string_view load_value_key(Load::Kind kind) {
   return kLoadValueKeys[static_cast<std::size_t>(kind)];
@@ -96,43 +97,45 @@ constexpr std::optional<Load::Kind> load_kind_from_name(std::string_view name) {
 }
 
 struct Damping {
-  double mass = 0.0;       // Rayleigh alpha (1/s)
-  double stiffness = 0.0;  // Rayleigh beta (s)
+  double mass = schema::damping_mass.default_value;            // Rayleigh alpha (1/s)
+  double stiffness = schema::damping_stiffness.default_value;  // Rayleigh beta (s)
 };
 
 struct Integrator {
-  double dt = 1e-3;
-  int steps = 1000;
-  double beta = 0.25;
-  double gamma = 0.5;
-  int newton_iterations = 1;  // reduced solver: the safe step's budget per step
+  double dt = schema::integrator_dt.default_value;
+  int steps = schema::integrator_steps.default_value;
+  double beta = schema::integrator_beta.default_value;
+  double gamma = schema::integrator_gamma.default_value;
+  // Reduced solver: the safe step's budget per step.
+  int newton_iterations = schema::integrator_newton_iterations.default_value;
   // What the safe step does when its check fails within newton_iterations (stvk::Settings):
   // "keep", "retry" (up to retry_iterations) or "substep" (retry, then up to max_substeps).
-  std::string on_failure = "substep";
-  int retry_iterations = 10;
-  int max_substeps = 8;
-  double energy_tolerance = 1.5;  // the check: energy at most this × the energy budget
+  std::string on_failure{schema::integrator_on_failure.default_value};
+  int retry_iterations = schema::integrator_retry_iterations.default_value;
+  int max_substeps = schema::integrator_max_substeps.default_value;
+  // The check: energy at most this × the energy budget.
+  double energy_tolerance = schema::integrator_energy_tolerance.default_value;
   // Full-space reference: Newton until the residual falls below tolerance relative to the load
   // scale, at most max_newton_iterations.
-  double tolerance = 1e-10;
-  int max_newton_iterations = 50;
+  double tolerance = schema::integrator_tolerance.default_value;
+  int max_newton_iterations = schema::integrator_max_newton_iterations.default_value;
 };
 
 struct BasisSpec {
-  int linear_modes = 10;
-  bool modal_derivatives = true;
-  int size = scene_defaults::basis_size;
+  int linear_modes = schema::basis_linear_modes.default_value;
+  bool modal_derivatives = schema::basis_modal_derivatives.default_value;
+  int size = schema::basis_size.default_value;
   std::optional<std::filesystem::path> file;  // user basis, resolved against the scene folder
-  bool orthonormalize = true;
+  bool orthonormalize = schema::basis_orthonormalize.default_value;
   // Put the static response K0⁻¹ f_k of every scene load into the basis before mass-PCA fills the
   // rest: a scene whose loads are known then has its linear static solution in the span.
-  bool load_vectors = false;
+  bool load_vectors = schema::basis_load_vectors.default_value;
 };
 
 struct Codegen {
-  std::string scalar{scene_defaults::codegen_scalar};  // "double" or "float"
-  std::string form{scene_defaults::codegen_form};      // "auto", "unrolled" or "table"
-  bool embed_mesh = scene_defaults::codegen_embed_mesh;
+  std::string scalar{schema::codegen_scalar.default_value};  // schema::codegen_scalar_values
+  std::string form{schema::codegen_form.default_value};      // schema::codegen_form_values
+  bool embed_mesh = schema::codegen_embed_mesh.default_value;
 };
 
 struct Scene {

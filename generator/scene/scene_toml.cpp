@@ -15,14 +15,15 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "common/cxx_name.hpp"
 #include "common/error.hpp"
 #include "common/input_file.hpp"
-#include "common/work_limits.hpp"
 #include "scene/toml_text_check.hpp"
+#include "schema/settings.hpp"
 
 namespace stvkc {
 namespace {
@@ -32,9 +33,13 @@ namespace {
 // Allowed keys or values, in the order messages list them.
 using Keys = std::vector<std::string_view>;
 
+template <std::size_t N>
+Keys keys_of(const std::array<std::string_view, N>& keys) {
+  return Keys(keys.begin(), keys.end());
+}
+
 const Keys& root_keys() {
-  static const Keys keys = {"name",  "mesh",    "material",   "materials", "constraints",
-                            "loads", "damping", "integrator", "basis",     "codegen"};
+  static const Keys keys = keys_of(schema::scene_keys::root);
   return keys;
 }
 
@@ -259,6 +264,35 @@ class Reader {
     return field;
   }
 
+  // A setting of schema/settings.toml, of its type and in its range: "must be <range> (<why>)".
+  template <typename T>
+  std::optional<Field<T>> setting(const toml::table& table, std::string_view path,
+                                  const schema::Setting<T>& s) const {
+    std::optional<Field<T>> field;
+    if constexpr (std::is_same_v<T, bool>) {
+      field = boolean(table, path, s.leaf);
+    } else if constexpr (std::is_same_v<T, int>) {
+      field = integer(table, path, s.leaf);
+    } else {
+      static_assert(std::is_same_v<T, double>,
+                    "a choice is read by choice(), a string by string()");
+      field = number(table, path, s.leaf);
+    }
+    if constexpr (!std::is_same_v<T, bool>) {
+      if (field) {
+        check(*field, s.admits(static_cast<double>(field->value)), "must be {}{}", s.expected,
+              s.why.empty() ? std::string() : fmt::format(" ({})", s.why));
+      }
+    }
+    return field;
+  }
+
+  // A choice of schema/settings.toml: one of its values.
+  std::optional<Field<std::string>> choice(const toml::table& table, std::string_view path,
+                                           const schema::Setting<std::string_view>& s) const {
+    return choice(table, path, s.leaf, Keys(s.values.begin(), s.values.end()));
+  }
+
   const toml::table* table(const toml::table& parent, std::string_view path,
                            std::string_view key) const {
     const toml::node* node = parent.get(key);
@@ -357,7 +391,7 @@ std::filesystem::path Reader::read_mesh(const toml::table& root,
     fail_at(line_of(root),
             "missing required table [mesh] (add it, e.g. [mesh] file = \"beam.msh\")");
   }
-  check_keys(*mesh, "mesh", {"file"});
+  check_keys(*mesh, "mesh", keys_of(schema::scene_keys::mesh));
   auto file = require(string(*mesh, "mesh", "file"), *mesh, "mesh", "file", "file = \"beam.msh\"");
   check(file, !file.value.empty(), "must name a mesh file");
   return scene_path.parent_path() / file.value;
@@ -373,14 +407,14 @@ Material Reader::read_material(const toml::table& root) const {
     return m;
   }
   const std::string_view p = "material";
-  check_keys(*t, p, {"youngs_modulus", "poisson_ratio", "density", "plane", "thickness"});
+  check_keys(*t, p, keys_of(schema::scene_keys::material));
   Material m = read_elastic(*t, p);
-  if (auto plane = choice(*t, p, "plane", {"stress", "strain"})) {
-    m.plane = plane->value == "stress" ? Plane::Stress : Plane::Strain;
+  if (auto plane = choice(*t, p, schema::material_plane)) {
+    // Plane's enumerators are in the order of the schema's values (scene.hpp asserts it).
+    m.plane = plane->value == schema::material_plane_values[0] ? Plane::Stress : Plane::Strain;
     m.plane_line = plane->line;
   }
-  if (auto thickness = number(*t, p, "thickness")) {
-    check(*thickness, thickness->value > 0.0, "must be > 0 (m)");
+  if (auto thickness = setting(*t, p, schema::material_thickness)) {
     m.thickness = thickness->value;
     m.thickness_line = thickness->line;
   }
@@ -388,7 +422,9 @@ Material Reader::read_material(const toml::table& root) const {
 }
 
 GroupMaterial Reader::read_group_material(const toml::table& t, const std::string& path) const {
-  check_keys(t, path, {"group", "youngs_modulus", "poisson_ratio", "density"});
+  check_keys(t, path,
+             {schema::materials_group.leaf, schema::material_youngs_modulus.leaf,
+              schema::material_poisson_ratio.leaf, schema::material_density.leaf});
   GroupMaterial g;
   auto group = require(string(t, path, "group"), t, path, "group", "group = \"tip\"");
   check(group, !group.value.empty(), "must name an element group (volume group) of the mesh");
@@ -400,17 +436,14 @@ GroupMaterial Reader::read_group_material(const toml::table& t, const std::strin
 
 Material Reader::read_elastic(const toml::table& t, std::string_view p) const {
   Material m;
-  auto e =
-      require(number(t, p, "youngs_modulus"), t, p, "youngs_modulus", "youngs_modulus = 1.0e6");
-  check(e, e.value > 0.0, "must be > 0 (Young's modulus in Pa)");
-  m.youngs_modulus = e.value;
-  auto nu = require(number(t, p, "poisson_ratio"), t, p, "poisson_ratio", "poisson_ratio = 0.3");
-  check(nu, nu.value > -1.0 && nu.value < 0.5,
-        "must be in (-1, 0.5); 0.5 is incompressible, which StVK cannot represent");
-  m.poisson_ratio = nu.value;
-  auto rho = require(number(t, p, "density"), t, p, "density", "density = 1000.0");
-  check(rho, rho.value > 0.0, "must be > 0 (kg/m^3)");
-  m.density = rho.value;
+  m.youngs_modulus = require(setting(t, p, schema::material_youngs_modulus), t, p, "youngs_modulus",
+                             "youngs_modulus = 1.0e6")
+                         .value;
+  m.poisson_ratio = require(setting(t, p, schema::material_poisson_ratio), t, p, "poisson_ratio",
+                            "poisson_ratio = 0.3")
+                        .value;
+  m.density =
+      require(setting(t, p, schema::material_density), t, p, "density", "density = 1000.0").value;
   return m;
 }
 
@@ -500,23 +533,25 @@ VertexSelector Reader::read_selector(const toml::table& t, const std::string& pa
 }
 
 Load Reader::read_load(const toml::table& t, const std::string& path) const {
-  auto kind = require(
-      choice(t, path, "kind", Keys(kLoadKindNames.begin(), kLoadKindNames.end())), t, path, "kind",
-      fmt::format("kind = \"{}\" (or \"{}\")", kLoadKindNames[0],
-                  fmt::join(kLoadKindNames.begin() + 1, kLoadKindNames.end(), "\", \"")));
+  auto kind =
+      require(choice(t, path, schema::loads_kind), t, path, "kind",
+              fmt::format("kind = \"{}\" (or \"{}\")", kLoadKindNames[0],
+                          fmt::join(kLoadKindNames.begin() + 1, kLoadKindNames.end(), "\", \"")));
   Load load;
   load.kind = *load_kind_from_name(kind.value);  // choice() admitted only the table's names
   const std::string_view value_key = load_value_key(load.kind);
+  const std::string_view kind_key = schema::loads_kind.leaf;
+  const std::string_view start_key = schema::loads_start.leaf, end_key = schema::loads_end.leaf;
   switch (load.kind) {
     case Load::Kind::Gravity:
-      check_keys(t, path, {"kind", value_key, "start", "end"}, "a gravity load takes");
+      check_keys(t, path, {kind_key, value_key, start_key, end_key}, "a gravity load takes");
       break;
     case Load::Kind::Traction:
-      check_keys(t, path, {"kind", value_key, "box", "vertices", "group", "start", "end"},
+      check_keys(t, path, {kind_key, value_key, "box", "vertices", "group", start_key, end_key},
                  "a traction load takes");
       break;
     case Load::Kind::Point:
-      check_keys(t, path, {"kind", value_key, "box", "vertices", "group", "start", "end"},
+      check_keys(t, path, {kind_key, value_key, "box", "vertices", "group", start_key, end_key},
                  "a point load takes");
       break;
   }
@@ -525,12 +560,11 @@ Load Reader::read_load(const toml::table& t, const std::string& path) const {
   load.value = std::move(value.value);
   load.value_line = value.line;
   if (load.kind != Load::Kind::Gravity) load.where = read_selector(t, path, {});
-  auto start = number(t, path, "start");
-  auto end = number(t, path, "end", /*allow_infinity=*/true);
-  if (start) load.start = start->value;
-  if (end) {
-    check(*end, end->value >= load.start, "must be >= start ({}); the load would never act",
-          load.start);
+  if (auto start = setting(t, path, schema::loads_start)) load.start = start->value;
+  // end may be inf (never ends), so it is not admits()'s finite number.
+  if (auto end = number(t, path, end_key, /*allow_infinity=*/true)) {
+    check(*end, end->value >= load.start, "must be {} ({}); {}", schema::loads_end.expected,
+          load.start, schema::loads_end.why);
     load.end = end->value;
   }
   return load;
@@ -540,15 +574,10 @@ Damping Reader::read_damping(const toml::table& root) const {
   Damping d;
   const toml::table* t = table(root, "", "damping");
   if (!t) return d;
-  check_keys(*t, "damping", {"mass", "stiffness"});
-  if (auto mass = number(*t, "damping", "mass")) {
-    check(*mass, mass->value >= 0.0, "must be >= 0 (Rayleigh alpha, 1/s)");
-    d.mass = mass->value;
-  }
-  if (auto stiffness = number(*t, "damping", "stiffness")) {
-    check(*stiffness, stiffness->value >= 0.0, "must be >= 0 (Rayleigh beta, s)");
-    d.stiffness = stiffness->value;
-  }
+  const std::string_view p = "damping";
+  check_keys(*t, p, keys_of(schema::scene_keys::damping));
+  if (auto mass = setting(*t, p, schema::damping_mass)) d.mass = mass->value;
+  if (auto stiffness = setting(*t, p, schema::damping_stiffness)) d.stiffness = stiffness->value;
   return d;
 }
 
@@ -557,61 +586,21 @@ Integrator Reader::read_integrator(const toml::table& root) const {
   const toml::table* t = table(root, "", "integrator");
   if (!t) return in;
   const std::string_view p = "integrator";
-  check_keys(
-      *t, p,
-      {"dt", "steps", "beta", "gamma", "newton_iterations", "tolerance", "max_newton_iterations",
-       "on_failure", "retry_iterations", "max_substeps", "energy_tolerance"});
-  if (auto dt = number(*t, p, "dt")) {
-    check(*dt, dt->value > 0.0, "must be > 0 (time step in s)");
-    in.dt = dt->value;
-  }
-  if (auto steps = integer(*t, p, "steps")) {
-    check(*steps, steps->value >= 0 && steps->value <= kMaxSteps, "must be from 0 to {}",
-          kMaxSteps);
-    in.steps = steps->value;
-  }
-  if (auto beta = number(*t, p, "beta")) {
-    // beta = 0 selects the explicit central-difference scheme; beta > 0.5 is not a Newmark
-    // scheme anyone uses (0.25 is the unconditionally stable average-acceleration rule).
-    check(*beta, beta->value >= 0.0 && beta->value <= 0.5,
-          "must be in [0, 0.5] (0 = explicit central differences; 0.25 is the default)");
-    in.beta = beta->value;
-  }
-  if (auto gamma = number(*t, p, "gamma")) {
-    check(*gamma, gamma->value > 0.0,
-          "must be > 0 (0.5 is the default, without numerical damping)");
-    in.gamma = gamma->value;
-  }
-  if (auto n = integer(*t, p, "newton_iterations")) {
-    check(*n, n->value >= 1 && n->value <= kMaxNewtonIterations,
-          "must be from 1 to {} (1 is one linearization per step)", kMaxNewtonIterations);
-    in.newton_iterations = n->value;
-  }
-  if (auto tolerance = number(*t, p, "tolerance")) {
-    check(*tolerance, tolerance->value > 0.0, "must be > 0 (relative Newton residual)");
-    in.tolerance = tolerance->value;
-  }
-  if (auto n = integer(*t, p, "max_newton_iterations")) {
-    check(*n, n->value >= 1 && n->value <= kMaxFullNewtonIterations, "must be from 1 to {}",
-          kMaxFullNewtonIterations);
-    in.max_newton_iterations = n->value;
-  }
-  if (auto policy = choice(*t, p, "on_failure", {"keep", "retry", "substep"}))
-    in.on_failure = policy->value;
-  if (auto n = integer(*t, p, "retry_iterations")) {
-    check(*n, n->value >= 1 && n->value <= kMaxNewtonIterations,
-          "must be from 1 to {} (Newton iterations of a retried step)", kMaxNewtonIterations);
-    in.retry_iterations = n->value;
-  }
-  if (auto n = integer(*t, p, "max_substeps")) {
-    check(*n, n->value >= 1 && n->value <= kMaxSubsteps && (n->value & (n->value - 1)) == 0,
-          "must be a power of two from 1 to {} (the finest split of a failed step)", kMaxSubsteps);
-    in.max_substeps = n->value;
-  }
-  if (auto x = number(*t, p, "energy_tolerance")) {
-    check(*x, x->value >= 1.0, "must be >= 1 (the check: energy at most this × the budget)");
-    in.energy_tolerance = x->value;
-  }
+  check_keys(*t, p, keys_of(schema::scene_keys::integrator));
+  const auto read = [&](const auto& s, auto& to) {
+    if (auto field = setting(*t, p, s)) to = field->value;
+  };
+  read(schema::integrator_dt, in.dt);
+  read(schema::integrator_steps, in.steps);
+  read(schema::integrator_beta, in.beta);
+  read(schema::integrator_gamma, in.gamma);
+  read(schema::integrator_newton_iterations, in.newton_iterations);
+  read(schema::integrator_tolerance, in.tolerance);
+  read(schema::integrator_max_newton_iterations, in.max_newton_iterations);
+  if (auto policy = choice(*t, p, schema::integrator_on_failure)) in.on_failure = policy->value;
+  read(schema::integrator_retry_iterations, in.retry_iterations);
+  read(schema::integrator_max_substeps, in.max_substeps);
+  read(schema::integrator_energy_tolerance, in.energy_tolerance);
   return in;
 }
 
@@ -621,14 +610,12 @@ BasisSpec Reader::read_basis(const toml::table& root, const std::filesystem::pat
   const toml::table* t = table(root, "", "basis");
   if (!t) return b;
   const std::string_view p = "basis";
-  check_keys(
-      *t, p,
-      {"linear_modes", "modal_derivatives", "size", "file", "orthonormalize", "load_vectors"});
-  auto modes = integer(*t, p, "linear_modes");
-  auto derivatives = boolean(*t, p, "modal_derivatives");
-  auto size = integer(*t, p, "size");
-  auto load_vectors = boolean(*t, p, "load_vectors");
-  if (auto file = string(*t, p, "file")) {
+  check_keys(*t, p, keys_of(schema::scene_keys::basis));
+  auto modes = setting(*t, p, schema::basis_linear_modes);
+  auto derivatives = setting(*t, p, schema::basis_modal_derivatives);
+  auto size = setting(*t, p, schema::basis_size);
+  auto load_vectors = setting(*t, p, schema::basis_load_vectors);
+  if (auto file = string(*t, p, schema::basis_file.leaf)) {
     check(*file, !file->value.empty(), "must name a basis file");
     // A user basis replaces the generated one, so the keys that shape the generated one clash.
     std::vector<std::pair<int, std::string>> clashes;
@@ -645,16 +632,10 @@ BasisSpec Reader::read_basis(const toml::table& root, const std::filesystem::pat
     }
     b.file = scene_path.parent_path() / file->value;
   }
-  if (modes) {
-    check(*modes, modes->value >= 1, "must be >= 1");
-    b.linear_modes = modes->value;
-  }
+  if (modes) b.linear_modes = modes->value;
   if (derivatives) b.modal_derivatives = derivatives->value;
   if (load_vectors) b.load_vectors = load_vectors->value;
-  if (size) {
-    check(*size, size->value >= 1, "must be >= 1");
-    b.size = size->value;
-  }
+  if (size) b.size = size->value;
   if (!b.file) {
     // The basis is reduced from the linear modes and, optionally, their pairwise derivatives.
     const long m = b.linear_modes;
@@ -675,7 +656,7 @@ BasisSpec Reader::read_basis(const toml::table& root, const std::filesystem::pat
                                   : ", raise linear_modes or set modal_derivatives = true");
     }
   }
-  if (auto ortho = boolean(*t, p, "orthonormalize")) b.orthonormalize = ortho->value;
+  if (auto ortho = setting(*t, p, schema::basis_orthonormalize)) b.orthonormalize = ortho->value;
   return b;
 }
 
@@ -683,11 +664,11 @@ Codegen Reader::read_codegen(const toml::table& root) const {
   Codegen c;
   const toml::table* t = table(root, "", "codegen");
   if (!t) return c;
-  check_keys(*t, "codegen", {"scalar", "form", "embed_mesh"});
-  if (auto scalar = choice(*t, "codegen", "scalar", {"double", "float"})) c.scalar = scalar->value;
-  if (auto form = choice(*t, "codegen", "form", {"auto", "unrolled", "table"}))
-    c.form = form->value;
-  if (auto embed = boolean(*t, "codegen", "embed_mesh")) c.embed_mesh = embed->value;
+  const std::string_view p = "codegen";
+  check_keys(*t, p, keys_of(schema::scene_keys::codegen));
+  if (auto scalar = choice(*t, p, schema::codegen_scalar)) c.scalar = scalar->value;
+  if (auto form = choice(*t, p, schema::codegen_form)) c.form = form->value;
+  if (auto embed = setting(*t, p, schema::codegen_embed_mesh)) c.embed_mesh = embed->value;
   return c;
 }
 

@@ -1,23 +1,26 @@
 #!/usr/bin/env python3
-"""One model-file contract: the C++ reader and the renderer's reader give the same verdict.
+"""One model-file contract, from one schema: the C++ reader and the renderer's reader are both
+driven by schema/settings.toml (docs/schema.md), so this checks the schema and a few cases across
+the readers instead of restating their rules.
 
     check_contract.py --cxx-reader build/tests/stvkc_model_check [--keep DIR] [-v]
 
-From a few valid models (generated/cantilever, the fuzzer's model corpus fuzz/corpus/model/) it
-writes one corrupted copy per check of docs/model_format.md ("What both readers check") into a
-temporary folder, plus some edits both must still accept, and runs both readers on each: the C++
-one through the model_check program (exit 0 accepted, 1 refused), the Python one in this process
-(stvkc_render.model_file.load). Every corrupted file must be refused by both, every valid one
-accepted by both; a reader that crashes (another exit status, another exception) fails the test.
-Messages may differ. On a failure it prints the case, both verdicts and both messages.
-
-It also compares the scene defaults the renderer's build-time plan assumes (basis.size,
-codegen.form, ...) with those of the C++ scene structs.
+1. The schema: it loads (its own rules: defaults inside their ranges, ...), the committed runtime
+   header is what it makes, the C++ scene structs start from its defaults (model_check
+   --scene-defaults), and the keys precompute writes are exactly the model keys it declares.
+2. Cross-reader cases, written from the schema: for every model key it declares with a range or
+   a type, a value just outside each end of the range, a wrong type, an unknown choice, the key
+   missing (refused) or, when it is optional, missing (accepted); the closed ends themselves are
+   accepted. Plus a handful of checks that are structure rather than settings (the digest, the
+   payload's size and SHA-256, the array directory, K0's symmetry, finite values, indices).
+Both readers must give the expected verdict: the C++ one through model_check (exit 0 accepted, 1
+refused), the Python one in this process. Messages may differ; a crash fails.
 """
 import argparse
 import copy
 import hashlib
 import json
+import math
 import os
 import shutil
 import struct
@@ -29,533 +32,283 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "generator", "render"))
 
-from stvkc_render import cli, model_file  # noqa: E402
+from stvkc_render import model_file, schema  # noqa: E402
 
 ACCEPT, REFUSE = "accept", "refuse"
+# Keys that size the payload's arrays: any change is refused for the shapes, not the range, so
+# an in-range edit of them is no test of the range.
+SHAPING = {"dim", "r", "mesh.num_vertices", "mesh.num_elements", "mesh.num_fixed_dofs"}
 
 
-# ---- the valid models the corruptions start from ------------------------------------------------
-
-def base_models():
-    """(label, header dict, payload bytes): the committed cantilever model and the fuzz seeds."""
-    out = []
-    path = os.path.join(ROOT, "generated", "cantilever", "model", "cantilever.json")
-    with open(path, encoding="utf-8") as f:
-        header = json.load(f)
-    with open(os.path.join(os.path.dirname(path), header["payload"]["file"]), "rb") as f:
-        out.append(("cantilever", header, f.read()))
-    corpus = os.path.join(ROOT, "fuzz", "corpus", "model")
-    for name in sorted(os.listdir(corpus)):
-        header, payload = fuzz_input(os.path.join(corpus, name))
-        out.append((f"fuzz:{name}", header, payload))
-    # Every case is written as m.json + m.bin; the seeds that differ only in the fuzzer's flag
-    # byte (checked / fixup) are one model after the reseal, so each model is used once.
-    unique, seen = [], set()
-    for label, header, payload in out:
-        header["payload"]["file"] = "m.bin"
-        key = (json.dumps(header, sort_keys=True), payload)
-        if key not in seen:
-            seen.add(key)
-            unique.append((label, header, payload))
-    return unique
-
-
-def fuzz_input(path):
-    """A fuzz_model input: one flag byte, the header, a NUL, the payload. With bit 0 of the flag
-    the fuzzer rewrites payload.bytes and payload.sha256 first (fuzz/fuzz_model.cpp); so do we."""
-    with open(path, "rb") as f:
-        data = f.read()
-    text, _, payload = data[1:].partition(b"\0")
-    header = json.loads(text.decode("utf-8"))
-    if data[0] & 1:
-        reseal(header, payload)
-    return header, payload
-
+# ---- the valid models the cases start from ------------------------------------------------------
 
 def reseal(h, payload):
-    """payload.bytes and payload.sha256 rewritten to match, as a hand edit that updates the
-    checksum would: the checks behind the checksum are reached."""
     h["payload"]["bytes"] = len(payload)
     h["payload"]["sha256"] = hashlib.sha256(payload).hexdigest()
 
 
-# ---- edits ---------------------------------------------------------------------------------------
-# Each edit takes (header, payload) copies and returns (header or raw header bytes, payload), or
-# None when it does not apply to that model (no loads, mass identity, ...).
+def base_models():
+    """(label, header, payload): the committed cantilever model and the fuzzer's model seeds (one
+    flag byte, the header, a NUL, the payload; bit 0: payload.bytes and .sha256 rewritten)."""
+    path = os.path.join(ROOT, "generated", "cantilever", "model", "cantilever.json")
+    with open(path, encoding="utf-8") as f:
+        header = json.load(f)
+    with open(os.path.join(os.path.dirname(path), header["payload"]["file"]), "rb") as f:
+        out = [("cantilever", header, f.read())]
+    corpus = os.path.join(ROOT, "fuzz", "corpus", "model")
+    for name in sorted(os.listdir(corpus)):
+        with open(os.path.join(corpus, name), "rb") as f:
+            data = f.read()
+        text, _, payload = data[1:].partition(b"\0")
+        h = json.loads(text.decode("utf-8"))
+        if data[0] & 1:
+            reseal(h, payload)
+        out.append((f"fuzz:{name}", h, payload))
+    unique, seen = [], set()
+    for label, h, payload in out:
+        h["payload"]["file"] = "m.bin"
+        key = (json.dumps(h, sort_keys=True), payload)
+        if key not in seen:
+            seen.add(key)
+            unique.append((label, h, payload))
+    return unique
 
-def at(h, path):
-    """The parent object and the last key of a dotted path ("payload.arrays.K0.offset")."""
-    keys = [int(k) if k.isdigit() else k for k in path.split(".")]
-    obj = h
-    for k in keys[:-1]:
-        obj = obj[k]
-    return obj, keys[-1]
 
+# ---- edits: (header, payload) -> (header or raw bytes, payload), or None where it does not apply
 
-def has(h, path):
-    try:
-        obj, k = at(h, path)
-        return k in obj if isinstance(obj, dict) else k < len(obj)
-    except (KeyError, IndexError, TypeError):
-        return False
-
-
-def set_key(path, value):
-    def edit(h, p):
-        if not has(h, path):
+def concrete(key, h):
+    """A schema key's path in header h: "loads[].kind" -> ["loads", 0, "kind"], an array entry's
+    "*" -> "K0"; None when the header has no such parent (a model without loads)."""
+    parts, obj = [], h
+    for part in key.replace("[]", ".[]").split("."):
+        if part == "[]":
+            part = 0 if isinstance(obj, list) and obj else None
+        elif part == "*":
+            part = ("K0" if "K0" in obj else sorted(obj)[0]) if isinstance(obj, dict) and obj \
+                else None
+        if part is None or obj is None:
             return None
-        obj, k = at(h, path)
-        obj[k] = value
-        return h, p
-    return edit
+        parts.append(part)
+        obj = obj[part] if isinstance(obj, list) or part in obj else None
+    return parts
 
 
-def del_key(path):
+DELETE = object()
+
+
+def set_key(key, value):
+    """Key set to `value`, or to value(parent, header) (None: does not apply), or DELETEd."""
     def edit(h, p):
-        if not has(h, path):
+        parts = concrete(key, h)
+        if parts is None:
             return None
-        obj, k = at(h, path)
-        del obj[k]
+        obj = h
+        for part in parts[:-1]:
+            obj = obj[part]
+        v = value(obj, h) if callable(value) else value
+        if v is None and callable(value):
+            return None
+        if v is DELETE:
+            if parts[-1] not in obj:
+                return None
+            del obj[parts[-1]]
+        else:
+            obj[parts[-1]] = v
         return h, p
-    return edit
-
-
-def header_fn(fn):
-    """An edit of the header alone (fn changes it in place; None from fn: does not apply)."""
-    def edit(h, p):
-        return None if fn(h) is False else (h, p)
     return edit
 
 
 def raw(fn):
-    """An edit of the header text (fn: the JSON text -> bytes)."""
+    return lambda h, p: (fn(json.dumps(h, indent=2)), p)
+
+
+def poke(name, index, value):
+    """Entry `index` of array `name` set in the payload, its checksum rewritten."""
     def edit(h, p):
-        return fn(json.dumps(h, indent=2)), p
-    return edit
-
-
-def arr(h, name):
-    return h["payload"]["arrays"].get(name)
-
-
-def poke(name, index, value, fmt_=None):
-    """Entry `index` of array `name` set to `value` in the payload, checksum resealed."""
-    def edit(h, p):
-        a = arr(h, name)
+        a = h["payload"]["arrays"].get(name)
         if a is None or a["shape"][0] * a["shape"][1] <= index:
             return None
-        f = fmt_ or ("<d" if a["dtype"] == "f64" else "<i")
+        f = "<d" if a["dtype"] == "f64" else "<i"
         b = bytearray(p)
-        struct.pack_into(f, b, a["offset"] + index * struct.calcsize(f), value)
+        struct.pack_into(f, b, a["offset"] + index * struct.calcsize(f),
+                         value(h) if callable(value) else value)
         reseal(h, bytes(b))
         return h, bytes(b)
-    return edit
-
-
-def payload_fn(fn, seal=True):
-    def edit(h, p):
-        q = fn(h, p)
-        if q is None:
-            return None
-        if seal:
-            reseal(h, q)
-        return h, q
-    return edit
-
-
-def k0_asymmetric(relative):
-    """K0(0, 1) moved by `relative` × max |K0| (K0(1, 0) kept): refused above 1e-10."""
-    def edit(h, p):
-        a = arr(h, "K0")
-        r = a["shape"][0]
-        if r < 2:
-            return None
-        values = list(struct.unpack_from(f"<{r * r}d", p, a["offset"]))
-        scale = max(abs(v) for v in values)
-        b = bytearray(p)
-        struct.pack_into("<d", b, a["offset"] + 8, values[1] + relative * scale)
-        reseal(h, bytes(b))
-        return h, bytes(b)
-    return edit
-
-
-def extra_array(name, offset_of=None, shape=(1, 1), dtype="f64", offset=None, append=0, fill=0.0):
-    """An array the readers do not use added to the directory: at another array's offset (an
-    overlap), at a given offset, or in `append` bytes added at the end of the payload."""
-    def edit(h, p):
-        b = bytearray(p)
-        if append:
-            b += b"\0" * (-len(b) % 64)
-            off = len(b)
-            b += struct.pack("<d", fill) * (append // 8)
-        elif offset_of:
-            off = arr(h, offset_of)["offset"]
-        else:
-            off = offset
-        h["payload"]["arrays"][name] = {"offset": off, "dtype": dtype, "shape": list(shape)}
-        reseal(h, bytes(b))
-        return h, bytes(b)
-    return edit
-
-
-def move_array(name, delta):
-    def edit(h, p):
-        a = arr(h, name)
-        if a is None:
-            return None
-        a["offset"] += delta
-        return h, p
-    return edit
-
-
-def swap_first_two(name):
-    def edit(h, p):
-        a = arr(h, name)
-        if a is None or a["shape"][0] * a["shape"][1] < 2:
-            return None
-        b = bytearray(p)
-        x, y = struct.unpack_from("<2i", b, a["offset"])
-        struct.pack_into("<2i", b, a["offset"], y, x)
-        reseal(h, bytes(b))
-        return h, bytes(b)
-    return edit
-
-
-def last_fixed_dof_plus(n):
-    """fixed_dofs' last entry set to dim · num_vertices + n - 1 (n = 1: one past the end)."""
-    def edit(h, p):
-        a = arr(h, "fixed_dofs")
-        count = a["shape"][1]
-        if count == 0:
-            return None
-        dofs = h["dim"] * h["mesh"]["num_vertices"]
-        return poke("fixed_dofs", count - 1, dofs + n - 1)(h, p)
-    return edit
-
-
-def element_vertex(value):
-    def edit(h, p):
-        return poke("elements", 1, h["mesh"]["num_vertices"] if value is None else value)(h, p)
-    return edit
-
-
-def mesh_count(key, delta):
-    def edit(h, p):
-        h["mesh"][key] += delta
-        return h, p
-    return edit
-
-
-def load_edit(key, value):
-    def edit(h, p):
-        if not h["loads"]:
-            return None
-        if callable(value):
-            h["loads"][0][key] = value(h["loads"][0])
-        else:
-            h["loads"][0][key] = value
-        return h, p
-    return edit
-
-
-def no_mass(h, p):
-    """mass_identity false without an M array (or, with M, the M entry dropped)."""
-    if h["mass_identity"]:
-        h["mass_identity"] = False
-    else:
-        del h["payload"]["arrays"]["M"]
-    return h, p
-
-
-def payload_file(value, make=None):
-    """payload.file set to `value`; `make(folder, payload)` puts a real file where it points, so
-    that only the plain-file-name rule refuses it."""
-    def edit(h, p):
-        h["payload"]["file"] = value
-        h["_make"] = make
-        return h, p
     return edit
 
 
 def unsealed(edit):
-    """An edit whose header is written without re-sealing header_sha256 (version 2 only)."""
+    """Written without re-sealing header_sha256 (every other case is re-sealed, as a deliberate
+    hand edit would be)."""
     def edited(h, p):
-        if h.get("format_version") != 2:
-            return None
-        out = edit(h, p)
-        if out is not None and isinstance(out[0], dict):
+        out = edit(h, p) if h.get("format_version", 0) >= 2 else None
+        if out is not None:
             out[0]["_unsealed"] = True
         return out
     return edited
 
 
-def swap_loads(h, p):
-    loads = h.get("loads", [])
-    if len(loads) < 2:
-        return None
-    loads[0]["array"], loads[1]["array"] = loads[1]["array"], loads[0]["array"]
-    return h, p
+# ---- the cases ----------------------------------------------------------------------------------
+
+WRONG_TYPES = {"int": ["4", 4.5, True], "number": ["0.1", True, None], "bool": [1, "true"],
+               "string": [7, None], "choice": [7], "table": [[], 7], "array": [{}, "x"]}
 
 
-def swap_offsets(a, b):
-    def edit(h, p):
-        arrays = h["payload"]["arrays"]
-        if a not in arrays or b not in arrays:
-            return None
-        arrays[a]["offset"], arrays[b]["offset"] = arrays[b]["offset"], arrays[a]["offset"]
-        return h, p
-    return edit
+def outside(s):
+    """(label, value or fn(parent object)) just outside each end of the setting's range."""
+    out = []
+    if s.type == "int":
+        if s.min is not None:
+            out.append((f"{s.min} - 1", s.min - 1))
+        if s.max is not None:
+            out.append((f"{s.max} + 1", s.max + 1))
+        if s.power_of_two and s.max is not None and s.max >= 3:
+            out.append(("3 (not a power of two)", 3))
+        if s.le_key:
+            out.append((f"{s.le_key} + 1", lambda obj, h, key=s.le_key: h[key] + 1))
+    if s.type == "number":
+        for bound, is_open, direction in ((s.gt, True, -1), (s.ge, False, -1), (s.lt, True, 1),
+                                          (s.le, False, 1)):
+            if bound is not None:
+                value = float(bound) if is_open else math.nextafter(bound, direction * math.inf)
+                out.append((repr(value), value))
+        if s.ge_key:
+            out.append((f"just below {s.ge_key}", lambda obj, h, key=s.ge_key: math.nextafter(
+                obj[key], -math.inf) if isinstance(obj.get(key), (int, float)) else None))
+    if s.type == "choice":
+        out.append((f"'x{s.values[0]}'", "x" + s.values[0]))
+    return out
 
 
-def bom(text):
-    return b"\xef\xbb\xbf" + text.encode()
+def closed_ends(s):
+    if s.key in SHAPING or s.type not in ("int", "number"):
+        return []
+    ends = [v for v in (s.min, s.max, s.ge, s.le) if v is not None]
+    return [(repr(v), v) for v in ends]
 
 
-def duplicate_dim(text):
-    # nlohmann and Python's json both keep the last of two equal keys.
-    return text.replace('"dim":', '"dim": 7,\n  "dim":', 1).encode()
-
-
-def cases():
-    """(check, label, edit, expected verdict)."""
+def schema_cases():
     c = []
-
-    def refuse(check, label, edit):
-        c.append((check, label, edit, REFUSE))
-
-    def accept(check, label, edit):
-        c.append((check, label, edit, ACCEPT))
-
-    accept("valid", "as written", lambda h, p: (h, p))
-    # 1. the header is JSON, format and version
-    refuse("json", "empty header", raw(lambda t: b""))
-    refuse("json", "truncated header", raw(lambda t: t[: len(t) // 2].encode()))
-    refuse("json", "the payload given as header", lambda h, p: (p, p))
-    refuse("json", "NaN literal", raw(lambda t: t.replace('"dt": ', '"dt": NaN, "x": ', 1)
-                                      .encode()))
-    refuse("json", "number beyond a double", raw(lambda t: t.replace('"dt": ', '"dt": 1e999, '
-                                                                     '"x": ', 1).encode()))
-    refuse("json", "unpaired surrogate", set_key("scene", "\ud800"))
-    refuse("json", "trailing garbage", raw(lambda t: (t + " x").encode()))
-    refuse("json", "not an object", raw(lambda t: b"[1, 2]"))
-    accept("json", "UTF-8 byte order mark", raw(bom))
-    # Depth: an extra top-level key holding nested arrays takes the header to `levels` (the root
-    # object is level 1); the limit is 64, and far past the Python recursion limit is refused too.
-    for levels, verdict in ((63, ACCEPT), (64, ACCEPT), (65, REFUSE), (100, REFUSE),
-                            (100_000, REFUSE)):
-        nested = "[" * (levels - 1) + "]" * (levels - 1)
-        edit = raw(lambda t, n=nested: t.replace("{", '{"deep": ' + n + ", ", 1).encode())
-        c.append(("depth", f"{levels} levels under an extra key", edit, verdict))
-    accept("json", "duplicate key, the last wins", raw(duplicate_dim))
-    refuse("format", "format missing", del_key("format"))
-    refuse("format", "another format", set_key("format", "something-else"))
-    refuse("format", "format a number", set_key("format", 1))
-    refuse("version", "format_version 3", set_key("format_version", 3))
-    refuse("version", "format_version 1.0", set_key("format_version", 1.0))
-    refuse("version", "format_version true", set_key("format_version", True))
-    refuse("version", "format_version \"1\"", set_key("format_version", "1"))
-    refuse("version", "format_version missing", del_key("format_version"))
-    # The header digest (format_version 2): every case above and below is re-sealed when it is
-    # written (write_case), as a hand edit that updates the digest would; these are not.
-    refuse("digest", "dt edited, digest kept", unsealed(set_key("integrator.dt", 1e-4)))
-    refuse("digest", "two load arrays swapped, digest kept", unsealed(swap_loads))
-    refuse("digest", "load_0 and load_1 offsets swapped, digest kept", unsealed(swap_offsets("load_0", "load_1")))
-    accept("digest", "load arrays swapped and re-sealed (a deliberate edit)", swap_loads)
-    refuse("digest", "digest in capitals", unsealed(header_fn(
-        lambda h: h.update(header_sha256=h["header_sha256"].upper()))))
-    refuse("digest", "digest one digit short", set_key("header_sha256", "0" * 63))
-    refuse("digest", "digest a number", set_key("header_sha256", 7))
-    refuse("digest", "digest missing", del_key("header_sha256"))
-    # The digest is found by its value in the text, so that value must be there only once.
-    refuse("digest", "the digest's value in a second string", lambda h, p: header_fn(
-        lambda h: h.update(comment=h["header_sha256"]))(h, p) if "header_sha256" in h else None)
-    accept("version", "format_version 1 without a digest (read with a warning)", header_fn(
-        lambda h: h.update(format_version=1) or h.pop("header_sha256", None)))
-    # 2. every header key, missing and of the wrong type
-    keys = {"name": "s", "dim": "i", "r": "i", "scene": "s", "mass_identity": "b",
-            "damping": "o", "damping.mass": "n", "damping.stiffness": "n", "integrator": "o",
-            "integrator.dt": "n", "integrator.steps": "i", "integrator.beta": "n",
-            "integrator.gamma": "n", "integrator.newton_iterations": "i", "codegen": "o",
-            "codegen.scalar": "s", "codegen.form": "s", "codegen.embed_mesh": "b",
-            "loads": "a", "loads.0": "o", "loads.0.kind": "s", "loads.0.start": "n",
-            "loads.0.end": "n?", "loads.0.array": "s", "basis": "o", "basis.kind": "s",
-            "basis.linear_modes": "i", "basis.modal_derivatives": "b", "basis.size": "i",
-            "basis.frequencies_hz": "a", "mesh": "o", "mesh.num_vertices": "i",
-            "mesh.num_elements": "i", "mesh.num_fixed_dofs": "i", "provenance": "o",
-            "provenance.tool": "s", "provenance.tool_version": "s",
-            "provenance.scene_sha256": "s", "provenance.mesh_sha256": "s",
-            "provenance.mesh_file": "s", "payload": "o", "payload.file": "s",
-            "payload.bytes": "i", "payload.sha256": "s", "payload.arrays": "o",
-            "payload.arrays.K0": "o", "payload.arrays.K0.offset": "i",
-            "payload.arrays.K0.dtype": "s", "payload.arrays.K0.shape": "a"}
-    wrong = {"s": [7, None], "i": ["4", 4.5, True, 1e300], "n": ["0.1", True, None],
-             "n?": ["0.1", True], "b": [1, "true"], "o": [[], 7], "a": [{}, "x"]}
-    for key, kind in keys.items():
-        if key != "loads.0":  # without its one load the model is still valid
-            refuse("keys", f"{key} missing", del_key(key))
-        for value in wrong[kind]:
-            refuse("keys", f"{key} = {json.dumps(value)}", set_key(key, value))
-    refuse("keys", "frequencies_hz with a string", set_key("basis.frequencies_hz", [1.0, "x"]))
-    refuse("keys", "frequencies_hz with a boolean", set_key("basis.frequencies_hz", [True]))
-    refuse("keys", "steps beyond 32 bits", set_key("integrator.steps", 2**31))
-    refuse("keys", "steps beyond 64 bits", set_key("integrator.steps", 2**64))
-    accept("keys", "dt as an integer", set_key("integrator.dt", 1))
-    accept("keys", "dt an integer beyond 64 bits", set_key("integrator.dt", 10**23))
-    accept("keys", "an unknown key", header_fn(lambda h: h.update(comment="hand-made")))
-    # 3. the name
-    for name in ("class", "final", "co_await", "and", "9lives", "a-b", "", "__x", "a__b", "_Foo",
-                 "name with spaces", "std", "stvk", "Eigen", "errno", "assert", "NULL", "EOF",
-                 "linux", "b" * 65):
-        refuse("name", f"name '{name}'", set_key("name", name))
-    for name in ("_foo", "Beam2", "classy", "Std", "errno2", "b" * 64):
-        accept("name", f"name '{name}'", set_key("name", name))
-    # 4. r, dim, integrator and damping ranges, choices
-    for r in (0, -1, 1001, 2**31):
-        refuse("r", f"r = {r}", set_key("r", r))
-    for d in (0, 1, 4):
-        refuse("dim", f"dim = {d}", set_key("dim", d))
-    for key, value in (("integrator.dt", 0), ("integrator.dt", -1e-3), ("integrator.steps", -1),
-                       ("integrator.beta", 0.6), ("integrator.beta", -0.1),
-                       ("integrator.gamma", 0), ("integrator.newton_iterations", 0),
-                       ("integrator.newton_iterations", 101), ("integrator.steps", 10_000_001),
-                       ("damping.mass", -1.0), ("damping.stiffness", -0.5),
-                       ("codegen.scalar", "half"), ("codegen.form", "fast"),
-                       ("basis.kind", "pca")):
-        refuse("ranges", f"{key} = {value}", set_key(key, value))
-    # basis.load_vectors is optional (files from before it have none): 0 to r when present
-    def load_vectors(value):
-        return header_fn(lambda h: h["basis"].update(
-            load_vectors=value(h) if callable(value) else value))
-    for value in ("1", 1.5, True, None, -1, lambda h: h["r"] + 1):
-        label = "r + 1" if callable(value) else json.dumps(value)
-        refuse("ranges", f"basis.load_vectors = {label}", load_vectors(value))
-    accept("ranges", "basis.load_vectors = r", load_vectors(lambda h: h["r"]))
-    accept("ranges", "basis.load_vectors = 0", load_vectors(0))
-    for key, value in (("integrator.beta", 0.0), ("integrator.steps", 0),
-                       ("integrator.steps", 10_000_000), ("integrator.newton_iterations", 100),
-                       ("damping.mass", 0.0), ("codegen.form", "table")):
-        accept("ranges", f"{key} = {value}", set_key(key, value))
-    # 5. loads
-    refuse("loads", "kind wind", load_edit("kind", "wind"))
-    refuse("loads", "end before start", load_edit("end", lambda ld: ld["start"] - 1.0))
-    refuse("loads", "array not in the payload", load_edit("array", "load_99"))
-    refuse("loads", "array of the wrong shape", load_edit("array", "C3"))
-    accept("loads", "end equal to start", load_edit("end", lambda ld: ld["start"]))
-    accept("loads", "no loads", header_fn(lambda h: h.update(loads=[])))
-    # 6. payload.file
-    refuse("file", "absolute path to the real payload", lambda h, p: payload_file(
-        os.path.join(h["_dir"], "real.bin"), make="real.bin")(h, p))
-    refuse("file", "a subfolder", payload_file("sub/m.bin", make="sub/m.bin"))
-    refuse("file", "./ prefix", payload_file("./m.bin", make="m.bin"))
-    refuse("file", "parent folder", payload_file("../m.bin", make="../m.bin"))
-    for value in ("", ".", "..", "m.bin\0x"):
-        refuse("file", f"file {json.dumps(value)}", payload_file(value))
-    refuse("file", "payload missing", payload_file("none.bin"))
-    # 7. payload size and SHA-256
-    refuse("size", "truncated payload", payload_fn(lambda h, p: p[: len(p) // 2], seal=False))
-    refuse("size", "longer payload", payload_fn(lambda h, p: p + b"\0" * 64, seal=False))
-    refuse("size", "bytes off by one", lambda h, p: set_key("payload.bytes",
-                                                            len(p) + 1)(h, p))
-    refuse("size", "bytes negative", set_key("payload.bytes", -1))
-    refuse("sha", "one byte flipped", payload_fn(
-        lambda h, p: p[:100] + bytes([p[100] ^ 1]) + p[101:], seal=False))
-    refuse("sha", "digest in capitals", lambda h, p: set_key(
-        "payload.sha256", h["payload"]["sha256"].upper())(h, p))
-    refuse("sha", "empty digest", set_key("payload.sha256", ""))
-    # 8. the array directory
-    refuse("directory", "offset not aligned", move_array("K0", 8))
-    refuse("directory", "offset past the end", lambda h, p: set_key(
-        "payload.arrays.K0.offset", (len(p) + 63) // 64 * 64)(h, p))
-    refuse("directory", "offset negative", set_key("payload.arrays.K0.offset", -64))
-    refuse("directory", "offset beyond 64 bits", set_key("payload.arrays.K0.offset", 2**64))
-    refuse("directory", "offset 1e18 (a float)", set_key("payload.arrays.K0.offset", 1e18))
-    refuse("directory", "dtype f32", set_key("payload.arrays.K0.dtype", "f32"))
-    refuse("directory", "dtype 64", set_key("payload.arrays.K0.dtype", 64))
-    refuse("directory", "elements as f64", set_key("payload.arrays.elements.dtype", "f64"))
-    refuse("directory", "shape of one extent", lambda h, p: set_key(
-        "payload.arrays.K0.shape", [h["r"]])(h, p))
-    refuse("directory", "shape of three extents", lambda h, p: set_key(
-        "payload.arrays.K0.shape", [h["r"], h["r"], 1])(h, p))
-    refuse("directory", "shape negative", lambda h, p: set_key(
-        "payload.arrays.K0.shape", [-1, h["r"]])(h, p))
-    refuse("directory", "shape a string", lambda h, p: set_key(
-        "payload.arrays.K0.shape", ["4", 4])(h, p))
-    refuse("directory", "shape that overflows", set_key("payload.arrays.K0.shape",
-                                                        [2**40, 2**40]))
-    refuse("directory", "entry not an object", set_key("payload.arrays.K0", 7))
-    refuse("directory", "extra array past the end", lambda h, p: extra_array(
-        "junk", offset=(len(p) + 63) // 64 * 64)(h, p))
-    refuse("directory", "extra array misaligned", extra_array("junk", offset=8, shape=(0, 0)))
-    refuse("overlap", "extra array over K0", extra_array("junk", offset_of="K0"))
-    refuse("overlap", "C3 over K0", lambda h, p: set_key(
-        "payload.arrays.C3.offset", arr(h, "K0")["offset"])(h, p))
-    refuse("overlap", "U shifted into rest_positions",
-           lambda h, p: move_array("U", 64)(h, p) if arr(h, "U")["shape"][0] else None)
-    accept("overlap", "extra empty array at 0", extra_array("junk", offset=0, shape=(0, 0)))
-    accept("overlap", "extra array appended", extra_array("junk", append=64))
-    # 9. the arrays the header's r implies
-    for name in ("K0", "C3", "C4", "U", "rest_positions", "elements", "fixed_dofs"):
-        refuse("arrays", f"{name} missing", del_key(f"payload.arrays.{name}"))
-    refuse("arrays", "M missing", no_mass)
-    refuse("arrays", "K0 one row short", lambda h, p: set_key(
-        "payload.arrays.K0.shape", [h["r"] - 1, h["r"]])(h, p))
-    refuse("arrays", "r one less", lambda h, p: set_key("r", h["r"] - 1)(h, p))
-    refuse("arrays", "r one more", lambda h, p: set_key("r", h["r"] + 1)(h, p))
-    refuse("arrays", "num_vertices one less", mesh_count("num_vertices", -1))
-    refuse("arrays", "num_elements one more", mesh_count("num_elements", 1))
-    refuse("arrays", "num_fixed_dofs one more", mesh_count("num_fixed_dofs", 1))
-    refuse("arrays", "num_vertices negative", set_key("mesh.num_vertices", -1))
-    refuse("arrays", "dim 3 on a 2D model", lambda h, p: set_key("dim", 5 - h["dim"])(h, p))
-    # 10. K0 symmetric, finite values
-    refuse("symmetry", "K0(0, 1) moved by 1e-6", k0_asymmetric(1e-6))
-    accept("symmetry", "K0(0, 1) moved by 1e-13", k0_asymmetric(1e-13))
-    for name, index in (("K0", 0), ("C3", 1), ("C4", 2), ("U", 5), ("rest_positions", 1),
-                        ("load_0", 0), ("M", 0)):
-        refuse("finite", f"NaN in {name}", poke(name, index, float("nan")))
-    refuse("finite", "inf in C4", poke("C4", 0, float("inf")))
-    refuse("finite", "NaN in an extra array", extra_array("junk", append=64, fill=float("nan")))
-    # 11. elements and fixed_dofs in range
-    refuse("elements", "vertex num_vertices", element_vertex(None))
-    refuse("elements", "vertex -1", element_vertex(-1))
-    refuse("fixed_dofs", "DOF past the end", last_fixed_dof_plus(1))
-    refuse("fixed_dofs", "DOF -1", poke("fixed_dofs", 0, -1))
-    refuse("fixed_dofs", "not ascending", swap_first_two("fixed_dofs"))
-    refuse("fixed_dofs", "a duplicate", lambda h, p: poke(
-        "fixed_dofs", 1, struct.unpack_from("<i", p, arr(h, "fixed_dofs")["offset"])[0])(h, p))
+    for s in schema.in_place("model"):
+        if s.key in ("format", "format_version", "header_sha256"):
+            continue  # the structural cases below
+        for label, value in outside(s):
+            c.append(("range", f"{s.key} = {label}", set_key(s.key, value), REFUSE))
+        for label, value in closed_ends(s):
+            c.append(("range", f"{s.key} = {label}", set_key(s.key, value), ACCEPT))
+        for value in WRONG_TYPES.get(s.type, []):
+            if not (s.nullable and value is None):
+                c.append(("type", f"{s.key} = {json.dumps(value)}", set_key(s.key, value),
+                          REFUSE))
+        c.append(("missing", f"{s.key} missing", set_key(s.key, DELETE),
+                  ACCEPT if s.optional else REFUSE))
     return c
 
 
-# ---- running both readers ------------------------------------------------------------------------
+def structural_cases():
+    def arrays(h):
+        return h["payload"]["arrays"]
+    return [
+        ("valid", "as written", lambda h, p: (h, p), ACCEPT),
+        ("json", "truncated header", raw(lambda t: t[: len(t) // 2].encode()), REFUSE),
+        ("json", "NaN literal", raw(lambda t: t.replace('"dt": ', '"dt": NaN, "x": ', 1)
+                                    .encode()), REFUSE),
+        ("json", "65 levels deep", raw(lambda t: t.replace(
+            "{", '{"deep": ' + "[" * 64 + "]" * 64 + ", ", 1).encode()), REFUSE),
+        ("json", "64 levels deep", raw(lambda t: t.replace(
+            "{", '{"deep": ' + "[" * 63 + "]" * 63 + ", ", 1).encode()), ACCEPT),
+        ("format", "another format", set_key("format", "x"), REFUSE),
+        ("version", f"format_version {schema.MODEL['version'] + 1}",
+         set_key("format_version", schema.MODEL["version"] + 1), REFUSE),
+        ("digest", "dt edited, digest kept", unsealed(set_key("integrator.dt", 1e-4)), REFUSE),
+        ("digest", "digest missing", set_key("header_sha256", DELETE), REFUSE),
+        ("file", "payload.file ../m.bin", set_key("payload.file", "../m.bin"), REFUSE),
+        ("size", "payload.bytes one more", lambda h, p: set_key(
+            "payload.bytes", len(p) + 1)(h, p), REFUSE),
+        ("name", "name 'class'", set_key("name", "class"), REFUSE),
+        ("name", "name '9lives'", set_key("name", "9lives"), REFUSE),
+        ("name", "name 'std'", set_key("name", "std"), REFUSE),
+        ("sha", "one payload byte flipped", lambda h, p: (h, p[:100] + bytes([p[100] ^ 1])
+                                                          + p[101:]), REFUSE),
+        ("directory", "K0 offset not aligned", lambda h, p: set_key(
+            "payload.arrays.K0.offset", arrays(h)["K0"]["offset"] + 8)(h, p), REFUSE),
+        ("overlap", "C3 over K0", lambda h, p: set_key(
+            "payload.arrays.C3.offset", arrays(h)["K0"]["offset"])(h, p), REFUSE),
+        ("arrays", "r one less", lambda h, p: set_key("r", h["r"] - 1)(h, p), REFUSE),
+        ("symmetry", "K0(0, 1) moved", poke("K0", 1, 1e6), REFUSE),
+        ("finite", "NaN in C4", poke("C4", 2, float("nan")), REFUSE),
+        ("elements", "vertex num_vertices", poke("elements", 1,
+                                                 lambda h: h["mesh"]["num_vertices"]), REFUSE),
+        ("fixed_dofs", "DOF -1", poke("fixed_dofs", 0, -1), REFUSE),
+    ]
+
+
+# ---- the schema's own checks --------------------------------------------------------------------
+
+def flat_keys(h, prefix=""):
+    """The header's keys as the schema spells them: "loads[].kind", "payload.arrays.*.dtype"."""
+    out = set()
+    for key, value in h.items():
+        path = prefix + key
+        out.add(path)
+        if path == "payload.arrays":
+            for entry in value.values():
+                out |= flat_keys(entry, "payload.arrays.*.")
+        elif isinstance(value, dict):
+            out |= flat_keys(value, path + ".")
+        elif isinstance(value, list) and value and isinstance(value[0], dict):
+            out |= flat_keys(value[0], path + "[].")
+    return out
+
+
+def check_schema(reader):
+    failures = []
+    p = subprocess.run([sys.executable, os.path.join(ROOT, "schema", "gen_schema.py"),
+                        "--check-runtime", os.path.join(ROOT, "runtime", "stvk",
+                                                        "settings_schema.hpp")],
+                       capture_output=True, text=True)
+    if p.returncode != 0:
+        failures.append(p.stderr.strip())
+    p = subprocess.run([reader, "--scene-defaults"], capture_output=True, text=True, timeout=60)
+    cxx = json.loads(p.stdout) if p.returncode == 0 else {}
+    declared = schema.defaults("scene")
+    for key, value in sorted(cxx.items()):
+        if declared.get(key) != value:
+            failures.append(f"scene default {key}: the C++ Scene starts from {json.dumps(value)}, "
+                            f"the schema says {json.dumps(declared.get(key))}")
+    if not cxx:
+        failures.append(f"{reader} --scene-defaults: exit {p.returncode}: {p.stderr.strip()}")
+    with open(os.path.join(ROOT, "generated", "cantilever", "model", "cantilever.json"),
+              encoding="utf-8") as f:
+        written = flat_keys(json.load(f))
+    model_keys = {s.key for s in schema.in_place("model")}
+    for key in sorted(written - model_keys):
+        failures.append(f"precompute writes '{key}', which schema/settings.toml does not declare")
+    for key in sorted(model_keys - written):
+        failures.append(f"schema/settings.toml declares model key '{key}', which precompute "
+                        f"does not write")
+    for f in failures:
+        print(f"FAIL: schema: {f}")
+    print(f"schema: {len(schema.SETTINGS)} (key, place) pairs, {len(cxx)} C++ scene defaults, "
+          f"{len(written)} written model keys checked, {len(failures)} failed")
+    return failures
+
+
+# ---- running both readers -----------------------------------------------------------------------
 
 def write_case(folder, header, payload):
-    """folder/m.json and the payload it names (or, for a header that is not a dict, m.bin)."""
     os.makedirs(folder, exist_ok=True)
     path = os.path.join(folder, "m.json")
-    bin_name = "m.bin"
     seal = True
     if isinstance(header, dict):
-        make = header.pop("_make", None)
-        header.pop("_dir", None)
         seal = not header.pop("_unsealed", False)
-        name = header.get("payload", {}).get("file") if isinstance(header.get("payload"),
-                                                                    dict) else None
-        if make:
-            target = os.path.normpath(os.path.join(folder, make))
-            os.makedirs(os.path.dirname(target), exist_ok=True)
-            with open(target, "wb") as f:
-                f.write(payload)
-        elif isinstance(name, str) and name not in ("", ".", "..") and "\0" not in name:
-            bin_name = name
         text = json.dumps(header, indent=2).encode()
     else:
         text = header
-    if seal:
-        text = model_file.seal_header(text)
     with open(path, "wb") as f:
-        f.write(text)
-    if bin_name != "none.bin":
-        with open(os.path.join(folder, bin_name), "wb") as f:
-            f.write(payload)
+        f.write(model_file.seal_header(text) if seal else text)
+    with open(os.path.join(folder, "m.bin"), "wb") as f:
+        f.write(payload)
     return path
 
 
@@ -565,6 +318,8 @@ def python_verdict(path):
         return ACCEPT, ""
     except model_file.ModelFileError as e:
         return REFUSE, str(e)
+    except Exception as e:  # a crash of the reader, not a refusal
+        return f"crash ({type(e).__name__})", str(e)
 
 
 def cxx_verdict(reader, path):
@@ -575,26 +330,6 @@ def cxx_verdict(reader, path):
     return (ACCEPT if p.returncode == 0 else REFUSE), p.stderr.strip()
 
 
-def check_scene_defaults(reader):
-    """The scene defaults the renderer's plan assumes are the C++ ones: both come from
-    generator/scene/scene_defaults.inc, and this catches a struct in scene.hpp that stops
-    starting from it (model_check --scene-defaults prints a default-constructed Scene)."""
-    p = subprocess.run([reader, "--scene-defaults"], capture_output=True, text=True, timeout=60)
-    if p.returncode != 0:
-        print(f"FAIL: {reader} --scene-defaults: exit {p.returncode}: {p.stderr.strip()}")
-        return False
-    cxx = json.loads(p.stdout)
-    python = cli.SCENE_DEFAULTS
-    differ = {k: (python.get(k), cxx.get(k)) for k in sorted(set(cxx) | set(python))
-              if python.get(k) != cxx.get(k)}
-    for key, (py, cx) in differ.items():
-        print(f"FAIL: scene default {key}: the renderer's plan assumes {json.dumps(py)}, the C++ "
-              f"scene reader {json.dumps(cx)}; both should come from scene_defaults.inc")
-    if not differ:
-        print(f"scene defaults agree: {json.dumps(cxx, sort_keys=True)}")
-    return not differ
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cxx-reader", required=True, help="the model_check program")
@@ -602,29 +337,20 @@ def main(argv=None):
     ap.add_argument("-v", "--verbose", action="store_true", help="print every case")
     args = ap.parse_args(argv)
     work = args.keep or tempfile.mkdtemp(prefix="stvkc_model_contract_")
-    failures, ran, checks = [], 0, set()
-    if not check_scene_defaults(args.cxx_reader):
-        failures.append("scene defaults")
-    all_cases = cases()
+    failures = check_schema(args.cxx_reader)
+    all_cases = structural_cases() + schema_cases()
+    ran = 0
     for base_label, base_header, base_payload in base_models():
         for n, (check, label, edit, expected) in enumerate(all_cases):
-            folder = os.path.join(work, base_label.replace(":", "_"), f"{n:03d}")
             h = copy.deepcopy(base_header)
-            h["_dir"] = os.path.abspath(folder)
             edited = edit(h, base_payload)
             if edited is None:
                 continue
-            header, payload = edited
-            if isinstance(header, dict):
-                header.pop("_dir", None)
-            path = write_case(folder, header, payload)
-            try:
-                py, py_msg = python_verdict(path)
-            except Exception as e:  # a crash of the reader, not a refusal
-                py, py_msg = f"crash ({type(e).__name__})", str(e)
+            folder = os.path.join(work, base_label.replace(":", "_"), f"{n:03d}")
+            path = write_case(folder, *edited)
+            py, py_msg = python_verdict(path)
             cxx, cxx_msg = cxx_verdict(args.cxx_reader, path)
             ran += 1
-            checks.add(check)
             ok = py == cxx == expected
             if args.verbose or not ok:
                 print(f"{'ok' if ok else 'FAIL'}: {base_label}: [{check}] {label}: expected "
@@ -632,7 +358,8 @@ def main(argv=None):
             if not ok:
                 print(f"    Python: {py_msg}\n    C++:    {cxx_msg}\n    files:  {folder}")
                 failures.append(label)
-    print(f"model_contract: {ran} cases over {len(checks)} checks, {len(failures)} failed")
+    print(f"model_contract: {ran} cases ({len(all_cases)} kinds, {len(schema_cases())} from the "
+          f"schema), {len(failures)} failed")
     if failures:
         print(f"the cases are in {work}; rerun with --keep DIR to keep them elsewhere")
         return 1

@@ -423,16 +423,17 @@ class Package(unittest.TestCase):
             self.assertIn("usage: stvkc_render", p.stdout)
 
     def test_shared_data_files(self):
-        # The keyword list and the scene defaults come from the files the C++ side includes.
+        # The keyword list and the scene defaults come from the files the C++ side compiles.
         self.assertIn("final", model_file.CXX_KEYWORDS)  # once only in the scene reader's list
         self.assertFalse(model_file.is_identifier("co_await"))
         for taken in ("std", "stvk", "Eigen", "errno", "assert", "NULL", "EOF", "linux"):
             self.assertIn("already used", model_file.name_problem(taken))
         self.assertIsNone(model_file.name_problem("b" * 64))
         self.assertIn("longer than 64", model_file.name_problem("b" * 65))
+        # The plan's scene defaults are the schema's (schema/settings.toml), as the C++ scene's.
         self.assertEqual(cli.SCENE_DEFAULTS["basis.size"], 20)
-        self.assertEqual(set(cli.SCENE_DEFAULTS), {"basis.size", "codegen.scalar", "codegen.form",
-                                                   "codegen.embed_mesh"})
+        self.assertLessEqual({"basis.size", "codegen.scalar", "codegen.form",
+                              "codegen.embed_mesh"}, set(cli.SCENE_DEFAULTS))
 
 
 if __name__ == "__main__":

@@ -1,24 +1,23 @@
 """stvkc_render: turns an stvkc model file into C++ (a header, and a .cpp for large tables).
 
-    python3 generator/render MODEL.json -o DIR [--form auto|unrolled|table]
-                             [--scalar double|float] [--name NAME]
+    python3 generator/render MODEL.json -o DIR [--form FORM] [--scalar SCALAR] [--name NAME]
     python3 generator/render --plan SCENE [--form ...]   (for build systems)
 
 (or `python3 -m stvkc_render ...` with generator/render on PYTHONPATH).
 
-Form and scalar default to the model's codegen settings. The output depends only on the model
+Form and scalar default to the model's codegen settings; their choices are schema/settings.toml's
+codegen.form and codegen.scalar (--help lists them). The output depends only on the model
 file, the options and the templates: same input, same bytes.
 """
 import argparse
 import fcntl
 import json
 import os
-import re
 import sys
 import tempfile
 import tomllib
 
-from . import context, data_files, emit, forms, input_file, literals, model_file
+from . import context, emit, forms, input_file, literals, model_file, schema
 
 
 def default_templates_dir():
@@ -31,27 +30,10 @@ def default_templates_dir():
     return os.path.normpath(os.path.join(here, "..", "..", "..", "templates"))
 
 
-def _scene_defaults_file():
-    return data_files.find("scene_defaults.inc", "scene")
-
-
-def read_scene_defaults(path):
-    """{"basis.size": 20, "codegen.form": "auto", ...} from the STVKC_SCENE_DEFAULT lines that
-    generator/scene/scene.hpp expands, so the plan never restates a C++ default."""
-    defaults = {}
-    line_re = re.compile(r"STVKC_SCENE_DEFAULT\(\s*[\w:]+\s*,\s*([a-z]+)_(\w+)\s*,\s*(.+?)\s*\)$")
-    with open(path, encoding="utf-8") as f:
-        for line in f:
-            m = line_re.match(line.strip())
-            if m:
-                table, key, text = m.groups()
-                # C++ literals of the kinds the file allows: true/false, an integer, a string.
-                value = {"true": True, "false": False}.get(text)
-                defaults[f"{table}.{key}"] = json.loads(text) if value is None else value
-    return defaults
-
-
-SCENE_DEFAULTS = read_scene_defaults(_scene_defaults_file())
+# What a scene that says nothing means (basis.size, codegen.form, ...): schema/settings.toml's.
+SCENE_DEFAULTS = schema.defaults("scene")
+FORMS = schema.get("codegen.form", "model").values
+SCALARS = schema.get("codegen.scalar", "model").values
 
 
 def render(model, form="auto", scalar="double", name=None, templates_dir=None, c4_layout="auto"):
@@ -222,9 +204,9 @@ def _main(argv, program):
     ap = _Parser(prog=program, description=__doc__.splitlines()[0])
     ap.add_argument("model", nargs="?", help="the model header NAME.json (NAME.bin beside it)")
     ap.add_argument("-o", "--output", help="the folder to write NAME.hpp (and NAME.cpp) into")
-    ap.add_argument("--form", choices=["auto", "unrolled", "table"],
+    ap.add_argument("--form", choices=FORMS,
                     help="default: the model's codegen.form")
-    ap.add_argument("--scalar", choices=["double", "float"],
+    ap.add_argument("--scalar", choices=SCALARS,
                     help="default: the model's codegen.scalar")
     ap.add_argument("--c4-layout", choices=forms.C4_LAYOUTS, default="auto",
                     help="the table form's C4 layout (default auto: by r and scalar, where each is "
@@ -237,7 +219,7 @@ def _main(argv, program):
                          "(.json), one 'key=value' line each (lists ';'-separated), and write "
                          "nothing; with --name the outputs are named by it")
     ap.add_argument("--size", type=int, help="with --plan: r after a cut (precompute --size)")
-    ap.add_argument("--expect-form", choices=["unrolled", "table"],
+    ap.add_argument("--expect-form", choices=[f for f in FORMS if f != "auto"],
                     help="fail unless the form resolves to this one (a build system that planned "
                          "its output files with --plan passes the planned form)")
     ap.add_argument("--quiet", action="store_true", help="no summary on stderr")

@@ -11,18 +11,16 @@ import re
 import struct
 from dataclasses import dataclass, field
 
-from . import data_files, input_file
+from . import data_files, input_file, schema
 
-FORMAT = "stvkc-model"
-FORMAT_VERSION = 2  # 2 added header_sha256; version 1 is still read, with a warning
+# The format, its versions and every key's type and range: schema/settings.toml (schema.py).
+FORMAT = schema.MODEL["format"]
+FORMAT_VERSION = schema.MODEL["version"]
+VERSIONS_READ = tuple(schema.MODEL["reads"])
+MAX_DEPTH = schema.MODEL["max_depth"]
 UNSEALED = "0" * 64
 _HEX64 = re.compile(r"[0-9a-f]{64}\Z")
 ALIGN = 64
-MAX_R = 1000  # as the C++ reader: C4 alone holds ~1.3e11 numbers at r = 1000
-MAX_DEPTH = 64  # as the C++ reader (kMaxHeaderDepth): a model header nests four levels deep
-MAX_STEPS = 10_000_000  # as kMaxSteps (generator/common/work_limits.hpp)
-MAX_NEWTON_ITERATIONS = 100  # as kMaxNewtonIterations
-MAX_SUBSTEPS = 1024  # as kMaxSubsteps
 INT32 = (-2**31, 2**31 - 1)  # the integer keys the C++ reader stores as int
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
@@ -31,7 +29,7 @@ MAX_NAME_LENGTH = 64  # as kMaxNameLength (generator/common/cxx_name.hpp)
 
 
 def _name_file(name):
-    return data_files.find(name, "common")
+    return data_files.find(name, "generator/common")
 
 
 def _read_keywords(path):
@@ -160,6 +158,37 @@ def _number(path, obj, key, where="", check=None, expected=""):
     return float(value)
 
 
+def _setting(path, obj, key, where="", bound=None):
+    """The model key `where + key` as schema/settings.toml declares it: of its type, in its range
+    (`bound`: the value of its ge_key/le_key sibling); an optional one that is absent is its
+    default."""
+    s = schema.get(_schema_table(where) + key, "model")
+    if s.optional and isinstance(obj, dict) and key not in obj:
+        return s.default
+    if s.type == "choice":
+        return _choice(path, obj, key, s.values, where)
+    if s.type == "int":
+        value = _int(path, obj, key, where)
+        if not s.admits(value, bound):
+            _fail(path, f"key '{where}{key}' is {value}, expected an integer {s.expected()}")
+        return value
+    if s.type == "number":
+        value = _number(path, obj, key, where)
+        if not s.admits(value, bound):
+            _fail(path, f"key '{where}{key}' is {value!r}, expected a finite number "
+                        f"{s.expected()}")
+        return value
+    types = {"bool": (bool,), "string": (str,), "table": (dict,), "array": (list,)}[s.type]
+    return _get(path, obj, key, types, where)
+
+
+def _schema_table(where):
+    """The schema's spelling of a key's table: "loads[0]." is "loads[].", an array's entry
+    "payload.arrays.K0." is "payload.arrays.*."."""
+    where = re.sub(r"\[\d+\]", "[]", where)
+    return "payload.arrays.*." if where.startswith("payload.arrays.") else where
+
+
 def _choice(path, obj, key, allowed, where=""):
     value = _get(path, obj, key, (str,), where)
     if value not in allowed:
@@ -286,83 +315,62 @@ def load(path):
     if not isinstance(h, dict) or h.get("format") != FORMAT:
         _fail(path, f"not an stvkc model file (expected \"format\": \"{FORMAT}\")")
     version = h.get("format_version")
-    if type(version) is not int or version not in (1, FORMAT_VERSION):
+    if type(version) is not int or version not in VERSIONS_READ:
         _fail(path, f"format_version {json.dumps(version)} is not supported: this renderer reads "
-                    f"format_version 1 and {FORMAT_VERSION}; regenerate the model with the "
-                    f"matching `stvkc precompute` or use the matching renderer")
+                    f"format_version {' and '.join(map(str, VERSIONS_READ))}; regenerate the "
+                    f"model with the matching `stvkc precompute` or use the matching renderer")
     warnings = []
-    if version == 1:
-        warnings.append(f"{path}: model format version 1 has no header digest, so edits to its "
-                        f"header go unnoticed; rerun `stvkc precompute` to write version "
+    if version < schema.get("header_sha256", "model").since:
+        warnings.append(f"{path}: model format version {version} has no header digest, so edits "
+                        f"to its header go unnoticed; rerun `stvkc precompute` to write version "
                         f"{FORMAT_VERSION}")
     else:
         _check_header_digest(path, h, raw)
 
-    name = _get(path, h, "name", (str,))
+    name = _setting(path, h, "name")
     problem = name_problem(name)
     if problem:
         _fail(path, f"name '{name}' {problem}, so it is not a usable C++ identifier; rename "
                     f"the scene")
-    dim = _int(path, h, "dim")
-    if dim not in (2, 3):
-        _fail(path, f"dim is {dim}, expected 2 or 3")
-    r = _int(path, h, "r")
-    if not 1 <= r <= MAX_R:
-        _fail(path, f"r is {r}, out of range (1 to {MAX_R})")
-    scene = _get(path, h, "scene", (str,))
-    mass_identity = _get(path, h, "mass_identity", (bool,))
-    damping = _get(path, h, "damping", (dict,))
-    nonneg = (lambda v: v >= 0, " >= 0")
-    damping_mass = _number(path, damping, "mass", "damping.", *nonneg)
-    damping_stiffness = _number(path, damping, "stiffness", "damping.", *nonneg)
-    integ = _get(path, h, "integrator", (dict,))
-    dt = _number(path, integ, "dt", "integrator.", lambda v: v > 0, " > 0")
-    steps = _int(path, integ, "steps", "integrator.", lo=0, hi=MAX_STEPS)
-    beta = _number(path, integ, "beta", "integrator.", lambda v: 0 <= v <= 0.5, " in [0, 0.5]")
-    gamma = _number(path, integ, "gamma", "integrator.", lambda v: v > 0, " > 0")
-    newton = _int(path, integ, "newton_iterations", "integrator.", lo=1,
-                  hi=MAX_NEWTON_ITERATIONS)
-    # The safe step's budget: absent from model files written before it (defaults then).
-    on_failure = (_choice(path, integ, "on_failure", ("keep", "retry", "substep"), "integrator.")
-                  if "on_failure" in integ else "substep")
-    retry = (_int(path, integ, "retry_iterations", "integrator.", lo=1, hi=MAX_NEWTON_ITERATIONS)
-             if "retry_iterations" in integ else 10)
-    substeps = (_int(path, integ, "max_substeps", "integrator.", lo=1, hi=MAX_SUBSTEPS)
-                if "max_substeps" in integ else 8)
-    energy_tol = (_number(path, integ, "energy_tolerance", "integrator.", lambda v: v >= 1,
-                          " >= 1") if "energy_tolerance" in integ else 1.5)
-    codegen = _get(path, h, "codegen", (dict,))
-    scalar = _choice(path, codegen, "scalar", ("double", "float"), "codegen.")
-    form = _choice(path, codegen, "form", ("auto", "unrolled", "table"), "codegen.")
-    embed_mesh = _get(path, codegen, "embed_mesh", (bool,), "codegen.")
-    loads_meta = _get(path, h, "loads", (list,))
+    dim = _setting(path, h, "dim")
+    r = _setting(path, h, "r")
+    scene = _setting(path, h, "scene")
+    mass_identity = _setting(path, h, "mass_identity")
+    damping = _setting(path, h, "damping")
+    damping_mass, damping_stiffness = (_setting(path, damping, k, "damping.")
+                                       for k in ("mass", "stiffness"))
+    integ = _setting(path, h, "integrator")
+    (dt, steps, beta, gamma, newton, on_failure, retry, substeps, energy_tol) = (
+        _setting(path, integ, k, "integrator.")
+        for k in ("dt", "steps", "beta", "gamma", "newton_iterations", "on_failure",
+                  "retry_iterations", "max_substeps", "energy_tolerance"))
+    codegen = _setting(path, h, "codegen")
+    scalar, form, embed_mesh = (_setting(path, codegen, k, "codegen.")
+                                for k in ("scalar", "form", "embed_mesh"))
+    loads_meta = _setting(path, h, "loads")
     load_heads = []
     for k, ld in enumerate(loads_meta):
         where = f"loads[{k}]."
-        kind = _choice(path, ld, "kind", ("gravity", "traction", "point"), where)
-        start = _number(path, ld, "start", where)
-        end = _get(path, ld, "end", (int, float, type(None)), where)
-        if end is not None and (not math.isfinite(end) or end < start):
-            _fail(path, f"{where}end is {end!r}, expected null or a number >= start ({start!r})")
-        load_heads.append((kind, start, None if end is None else float(end),
-                           _get(path, ld, "array", (str,), where)))
-    basis = _get(path, h, "basis", (dict,))
-    _choice(path, basis, "kind", ("modes", "modal_derivatives", "file"), "basis.")
-    _int(path, basis, "linear_modes", "basis.")
-    _get(path, basis, "modal_derivatives", (bool,), "basis.")
-    _int(path, basis, "size", "basis.")
-    if "load_vectors" in basis:  # optional: files written before basis.load_vectors have none
-        _int(path, basis, "load_vectors", "basis.", lo=0, hi=r)
-    for k, f in enumerate(_get(path, basis, "frequencies_hz", (list,), "basis.")):
+        kind = _setting(path, ld, "kind", where)
+        start = _setting(path, ld, "start", where)
+        # null: the load never ends.
+        end = (None if _get(path, ld, "end", (int, float, type(None)), where) is None
+               else _setting(path, ld, "end", where, bound=start))
+        load_heads.append((kind, start, end, _setting(path, ld, "array", where)))
+    basis = _setting(path, h, "basis")
+    for key in ("kind", "linear_modes", "modal_derivatives", "size"):
+        _setting(path, basis, key, "basis.")
+    _setting(path, basis, "load_vectors", "basis.", bound=r)
+    for k, f in enumerate(_setting(path, basis, "frequencies_hz", "basis.")):
         if isinstance(f, bool) or not isinstance(f, (int, float)):
             _fail(path, f"key 'basis.frequencies_hz[{k}]' is {json.dumps(f)}, expected a number")
-    mesh = _get(path, h, "mesh", (dict,))
-    num_vertices = _int(path, mesh, "num_vertices", "mesh.", lo=0)
-    num_elements = _int(path, mesh, "num_elements", "mesh.", lo=0)
-    num_fixed = _int(path, mesh, "num_fixed_dofs", "mesh.", lo=0)
-    provenance = _get(path, h, "provenance", (dict,))
+    mesh = _setting(path, h, "mesh")
+    num_vertices, num_elements, num_fixed = (
+        _setting(path, mesh, k, "mesh.") for k in ("num_vertices", "num_elements",
+                                                   "num_fixed_dofs"))
+    provenance = _setting(path, h, "provenance")
     for key in ("tool", "tool_version", "scene_sha256", "mesh_sha256", "mesh_file"):
-        _get(path, provenance, key, (str,), "provenance.")
+        _setting(path, provenance, key, "provenance.")
 
     arrays = _read_payload(path, h)
     P = r * (r + 1) // 2
@@ -465,7 +473,7 @@ def _read_payload(path, h):
             _fail(path, f"array '{key}' is {_type_name(meta)}, not an object with offset, dtype "
                         f"and shape")
         offset = _int(path, meta, "offset", where, lo=0, hi=2**64 - 1)
-        dtype = _choice(path, meta, "dtype", ("f64", "i32"), where)
+        dtype = _setting(path, meta, "dtype", where)
         shape = _get(path, meta, "shape", (list,), where)
         if (len(shape) != 2 or not all(type(s) is int and 0 <= s < 2**63 for s in shape)):
             _fail(path, f"{where}shape is {json.dumps(shape)}, expected [rows, cols]")
