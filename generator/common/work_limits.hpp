@@ -2,8 +2,8 @@
 // Upper limits on the work one command may start, so that a typo (--size 300, a huge mesh) is a
 // message naming the limit instead of hours of computing or an allocation that fails after
 // minutes. docs/limits.md lists them with the settings that raise them. The limits of the scene's
-// and the model's settings (integrator.steps at most 10'000'000, newton_iterations at most 100,
-// ...) are their ranges in schema/settings.toml.
+// and the model's settings (integrator.steps, newton_iterations, max_substeps, ...) are their
+// ranges in schema/settings.toml.
 #include <cstdint>
 #include <string>
 

@@ -118,7 +118,7 @@ void write_model(const ReducedModel& m, const std::filesystem::path& header) {
   std::filesystem::path payload = header;
   payload.replace_extension(".bin");
   Json j;
-  j["format"] = schema::kModelFormat;
+  j["format"] = std::string(schema::kModelFormat);
   j["format_version"] = schema::kModelFormatVersion;
   j["name"] = m.name;
   j["dim"] = m.dim;
@@ -209,7 +209,8 @@ class ModelReader {
     } catch (const nlohmann::json::exception& e) {  // e.g. a number too large for a double
       fail("{}: not a valid model header ({}); re-run stvkc precompute", file_, e.what());
     }
-    if (!j_.is_object() || !j_.contains("format") || j_["format"] != schema::kModelFormat)
+    if (!j_.is_object() || !j_.contains("format") ||
+        j_["format"] != std::string(schema::kModelFormat))
       fail("{}: not an stvkc model file (no \"format\": \"{}\")", file_, schema::kModelFormat);
     const int version = get<int>(j_, "format_version");
     const auto& versions = schema::kModelVersionsRead;

@@ -20,7 +20,7 @@ import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
                                 "generator", "render"))
-from stvkc_render import model_file  # noqa: E402  (seal_header: the digest both readers check)
+from stvkc_render import model_file, schema  # noqa: E402  (seal_header: the digest both check)
 
 ALIGN = 64
 
@@ -169,14 +169,18 @@ def main(argv=None):
     ap.add_argument("--quartic", type=float, default=2.0)
     ap.add_argument("--zeros", action="store_true", help="make every 3rd C3 / 4th C4 value 0")
     ap.add_argument("--loads", type=int, default=1)
-    ap.add_argument("--beta", type=float, default=0.25)
-    ap.add_argument("--dt", type=float, default=0.001)
-    ap.add_argument("--newton-iterations", type=int, default=1)
-    ap.add_argument("--damping-mass", type=float, default=0.0)
-    ap.add_argument("--damping-stiffness", type=float, default=0.0)
+    # The settings' defaults and choices are the schema's (schema/settings.toml).
+    def setting(key):
+        return schema.get(key, "model")
+    for flag, key, kind in (("--beta", "integrator.beta", float), ("--dt", "integrator.dt", float),
+                            ("--newton-iterations", "integrator.newton_iterations", int),
+                            ("--damping-mass", "damping.mass", float),
+                            ("--damping-stiffness", "damping.stiffness", float)):
+        ap.add_argument(flag, type=kind, default=setting(key).default)
     ap.add_argument("--mass-nonidentity", action="store_true")
-    ap.add_argument("--scalar", default="double", choices=["double", "float"])
-    ap.add_argument("--form", default="auto", choices=["auto", "unrolled", "table"])
+    for flag in ("scalar", "form"):
+        s = setting(f"codegen.{flag}")
+        ap.add_argument(f"--{flag}", default=s.default, choices=s.values)
     ap.add_argument("--embed-mesh", action="store_true")
     args = ap.parse_args(argv)
     header, payload = build(args)
