@@ -7,7 +7,8 @@ the readers instead of restating their rules.
 
 1. The schema: it loads (its own rules: defaults inside their ranges, ...), the committed runtime
    header is what it makes, the C++ scene structs start from its defaults (model_check
-   --scene-defaults), and the keys precompute writes are exactly the model keys it declares.
+   --scene-defaults), and the keys precompute wrote (generated/cantilever) are model keys it
+   declares, every required one among them.
 2. Cross-reader cases, written from the schema: for every model key it declares with a range or
    a type, a value just outside each end of the range, a wrong type, an unknown choice, the key
    missing (refused) or, when it is optional, missing (accepted); the closed ends themselves are
@@ -282,10 +283,12 @@ def check_schema(reader):
               encoding="utf-8") as f:
         written = flat_keys(json.load(f))
     model_keys = {s.key for s in schema.in_place("model")}
+    required = {s.key for s in schema.in_place("model") if not s.optional}
     for key in sorted(written - model_keys):
         failures.append(f"precompute writes '{key}', which schema/settings.toml does not declare")
-    for key in sorted(model_keys - written):
-        failures.append(f"schema/settings.toml declares model key '{key}', which precompute "
+    # The committed model may predate an optional key; a required one it must have.
+    for key in sorted(required - written):
+        failures.append(f"schema/settings.toml requires model key '{key}', which precompute "
                         f"does not write")
     for f in failures:
         print(f"FAIL: schema: {f}")
