@@ -66,6 +66,7 @@ def generator_header():
               f"inline constexpr int kMaxHeaderDepth = {m['max_depth']};", ""]
     for s in unique_settings():
         if s.type not in CXX_TYPES:
+            lines.append(f"inline constexpr Key {s.name}{{{quoted(s.key)}, {quoted(s.leaf)}}};")
             continue
         values = "{}"
         if s.values:

@@ -16,6 +16,12 @@ struct Bound {
   bool open = false;
 };
 
+// A key that holds a table, an array or a vector: a name, checked by the reader's structure.
+struct Key {
+  std::string_view key;
+  std::string_view leaf;
+};
+
 template <typename T>
 struct Setting {
   std::string_view key;   // "integrator.dt", "loads[].kind"

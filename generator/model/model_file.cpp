@@ -282,7 +282,8 @@ class ModelReader {
     const T v = get<T>(obj, key.c_str());
     if constexpr (std::is_same_v<T, int>) {
       if (!s.admits(v, bound))
-        fail("{}: key '{}' = {}, expected an integer {}", file_, path_to(obj[key]), v, s.expected);
+        fail("{}: key '{}' = {}, expected {}{}", file_, path_to(obj[key]), v,
+             s.power_of_two ? "" : "an integer ", s.expected);
     } else if constexpr (std::is_same_v<T, double>) {
       if (!s.admits(v, bound))
         fail("{}: key '{}' = {}, expected a finite number {}", file_, path_to(obj[key]), v,

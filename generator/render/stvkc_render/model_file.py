@@ -170,7 +170,8 @@ def _setting(path, obj, key, where="", bound=None):
     if s.type == "int":
         value = _int(path, obj, key, where)
         if not s.admits(value, bound):
-            _fail(path, f"key '{where}{key}' is {value}, expected an integer {s.expected()}")
+            _fail(path, f"key '{where}{key}' is {value}, expected "
+                        f"{'' if s.power_of_two else 'an integer '}{s.expected()}")
         return value
     if s.type == "number":
         value = _number(path, obj, key, where)
