@@ -1,5 +1,7 @@
 #include "reduced/reference_evaluator.hpp"
 
+#include <algorithm>
+
 #include "common/pairs.hpp"
 
 namespace stvkc {
@@ -69,9 +71,11 @@ stvk::Settings<double> ReferenceModel::settings() const {
   s.beta = m_->integrator.beta;
   s.gamma = m_->integrator.gamma;
   s.newton_iterations = m_->integrator.newton_iterations;
-  s.on_failure = m_->integrator.on_failure == "keep"    ? stvk::OnFailure::keep
-                 : m_->integrator.on_failure == "retry" ? stvk::OnFailure::retry
-                                                        : stvk::OnFailure::substep;
+  // OnFailure's enumerators are the schema's values in their order (stvk/settings_schema.hpp),
+  // and the readers admit only those values.
+  const auto& policies = schema::integrator_on_failure_values;
+  s.on_failure = static_cast<stvk::OnFailure>(
+      std::find(policies.begin(), policies.end(), m_->integrator.on_failure) - policies.begin());
   s.retry_iterations = m_->integrator.retry_iterations;
   s.max_substeps = m_->integrator.max_substeps;
   s.energy_tolerance = m_->integrator.energy_tolerance;

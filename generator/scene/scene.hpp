@@ -109,7 +109,7 @@ struct Integrator {
   // Reduced solver: the safe step's budget per step.
   int newton_iterations = schema::integrator_newton_iterations.default_value;
   // What the safe step does when its check fails within newton_iterations (stvk::Settings):
-  // "keep", "retry" (up to retry_iterations) or "substep" (retry, then up to max_substeps).
+  // One of schema::integrator_on_failure_values (stvk::OnFailure says what each does).
   std::string on_failure{schema::integrator_on_failure.default_value};
   int retry_iterations = schema::integrator_retry_iterations.default_value;
   int max_substeps = schema::integrator_max_substeps.default_value;

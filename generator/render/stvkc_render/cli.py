@@ -36,10 +36,11 @@ FORMS = schema.get("codegen.form", "model").values
 SCALARS = schema.get("codegen.scalar", "model").values
 
 
-def render(model, form="auto", scalar="double", name=None, templates_dir=None, c4_layout="auto"):
-    """{file name: text} for one model."""
+def render(model, form=None, scalar=None, name=None, templates_dir=None, c4_layout="auto"):
+    """{file name: text} for one model; form and scalar default to the model's."""
     env = emit.environment(templates_dir or default_templates_dir())
-    ctx = context.build(model, form, scalar, name or model.name, c4_layout)
+    ctx = context.build(model, form or model.form, scalar or model.scalar, name or model.name,
+                        c4_layout)
     files = {}
     for fname in forms.output_files(ctx["name"], ctx["form"], model.embed_mesh):
         files[fname] = env.get_template(context.template_of(fname, ctx["name"])).render(ctx)
