@@ -2,9 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <atomic>
+#include <exception>
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <thread>
 
 #include "common/error.hpp"
 #include "common/renderer.hpp"
@@ -50,6 +54,30 @@ CompiledSolver build_solver(const ReducedModel& model, const fs::path& dir,
     fail("compiling the generated solver failed:\n{}\n{}", command_line(cmd), compiled.err);
   s.compile_seconds = compiled.seconds;
   return s;
+}
+
+std::vector<CompiledSolver> build_solvers(const std::vector<SolverJob>& jobs) {
+  std::vector<CompiledSolver> solvers(jobs.size());
+  std::vector<std::exception_ptr> errors(jobs.size());
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    for (std::size_t i; (i = next++) < jobs.size();) {
+      try {
+        solvers[i] = build_solver(*jobs[i].model, jobs[i].dir, jobs[i].form);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  };
+  const std::size_t count =
+      std::min<std::size_t>(jobs.size(), std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> threads;
+  for (std::size_t t = 1; t < count; ++t) threads.emplace_back(work);
+  work();
+  for (std::thread& t : threads) t.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+  return solvers;
 }
 
 SolverRun run_solver(const CompiledSolver& s, int r, int steps) {

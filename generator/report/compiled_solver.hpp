@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "reduced/reduced_model.hpp"
 
@@ -29,6 +30,17 @@ struct SolverRun {
 // Writes the model, renders it (form: "auto", "table" or "unrolled") and compiles it in dir.
 CompiledSolver build_solver(const ReducedModel& model, const std::filesystem::path& dir,
                             const std::string& form);
+
+struct SolverJob {
+  const ReducedModel* model;
+  std::filesystem::path dir;  // one folder a job
+  std::string form;
+};
+
+// build_solver for every job, side by side, one compiler a core: the compiles are the report's
+// largest serial cost and none of them is timed as a step. The results are in the jobs' order;
+// a job that fails throws, the first failing job's error in that order.
+std::vector<CompiledSolver> build_solvers(const std::vector<SolverJob>& jobs);
 SolverRun run_solver(const CompiledSolver& solver, int r, int steps);
 
 }  // namespace stvkc

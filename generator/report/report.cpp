@@ -1,6 +1,7 @@
 #include "report/report.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <chrono>
@@ -198,15 +199,26 @@ ReportResult run_report(const ReportOptions& o) {
     const double precompute_s = timings.basis_seconds + timings.coefficient_seconds;
     std::vector<int> sizes = o.sizes;
     std::sort(sizes.begin(), sizes.end());
-    for (int r : sizes) {
-      const ReducedModel m = truncate(big, r);
+    // Every size's solver is rendered and compiled first, side by side; the runs, whose steps
+    // are timed, then have the machine to themselves.
+    std::vector<ReducedModel> models;
+    std::vector<SolverJob> jobs;
+    for (int r : sizes) models.push_back(truncate(big, r));
+    for (std::size_t k = 0; k < sizes.size(); ++k)
+      jobs.push_back(
+          {&models[k], o.out_dir / "solvers" / fmt::format("{}_r{}", basis, sizes[k]), "auto"});
+    note(o.progress,
+         fmt::format("basis {}: generate and compile r = {}", basis, fmt::join(sizes, ", ")));
+    const std::vector<CompiledSolver> solvers = build_solvers(jobs);
+    for (std::size_t k = 0; k < sizes.size(); ++k) {
+      const int r = sizes[k];
+      const ReducedModel& m = models[k];
+      const CompiledSolver& solver = solvers[k];
       const Eigen::VectorXd static_red = m.U * solve_reduced_static(m);
       const double static_err =
           (static_red - static_full).norm() / std::max(static_full.norm(), 1e-300);
 
-      note(o.progress, fmt::format("basis {}, r = {}: generate, compile, run", basis, r));
-      const fs::path dir = o.out_dir / "solvers" / fmt::format("{}_r{}", basis, r);
-      const CompiledSolver solver = build_solver(m, dir, "auto");
+      note(o.progress, fmt::format("basis {}, r = {}: run", basis, r));
       const SolverRun run = run_solver(solver, r, steps);
       const Errors err = trajectory_errors(m.U, run.q, full, M_all);
       ReportRow g;
