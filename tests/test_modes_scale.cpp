@@ -64,6 +64,15 @@ struct Solved {
   Modes modes;
 };
 
+// f(fem) on the bar's StvkFem of its dimension.
+template <class F>
+void with_fem(const Bar& bar, const Material& mat, F&& f) {
+  if (bar.mesh.dim == 3)
+    f(StvkFem<3>(bar.mesh, mat, bar.fixed));
+  else
+    f(StvkFem<2>(bar.mesh, mat, bar.fixed));
+}
+
 // As the pipeline solves it: with the problem's own factorization of K0 for the shift σ = 0.
 Solved solve(const Bar& bar, const Material& mat, int count) {
   Solved s;
@@ -73,10 +82,7 @@ Solved solve(const Bar& bar, const Material& mat, int count) {
     const SparseLdlt ldlt(s.K0);
     s.modes = linear_modes(s.K0, s.M, count, &ldlt);
   };
-  if (bar.mesh.dim == 3)
-    run(StvkFem<3>(bar.mesh, mat, bar.fixed));
-  else
-    run(StvkFem<2>(bar.mesh, mat, bar.fixed));
+  with_fem(bar, mat, run);
   return s;
 }
 
@@ -233,10 +239,7 @@ MdBasis md_basis(const Bar& bar, const Material& mat, double gravity) {
     const Eigen::VectorXd u_red = b.U * Kr.ldlt().solve(b.U.transpose() * f);
     b.static_error = (u_red - u).norm() / u.norm();
   };
-  if (bar.mesh.dim == 3)
-    run(StvkFem<3>(bar.mesh, mat, bar.fixed));
-  else
-    run(StvkFem<2>(bar.mesh, mat, bar.fixed));
+  with_fem(bar, mat, run);
   return b;
 }
 
