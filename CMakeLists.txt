@@ -19,6 +19,24 @@ find_package(tomlplusplus REQUIRED CONFIG)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(spectra REQUIRED CONFIG PATHS /usr/share/spectra/cmake)
+# The sparse Cholesky of K0 (generator/fem/sparse_spd_factor.cpp): CHOLMOD's supernodal LLᵀ from
+# SuiteSparse (Debian libsuitesparse-dev) where found, Eigen's simplicial LDLᵀ otherwise. On the
+# 201,600-tetrahedron box beam the simplicial factorization was the precompute's largest part.
+option(STVKC_CHOLMOD "Factorize K0 with CHOLMOD (SuiteSparse) when it is found" ON)
+set(STVKC_HAVE_CHOLMOD OFF)
+if(STVKC_CHOLMOD)
+  find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
+  find_library(CHOLMOD_LIBRARY cholmod)
+  if(CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY)
+    set(STVKC_HAVE_CHOLMOD ON)
+    message(STATUS "stvkc: K0 factorization: CHOLMOD supernodal (${CHOLMOD_LIBRARY})")
+  else()
+    message(STATUS "stvkc: K0 factorization: Eigen SimplicialLDLT (CHOLMOD not found; "
+                   "install libsuitesparse-dev for the supernodal one)")
+  endif()
+else()
+  message(STATUS "stvkc: K0 factorization: Eigen SimplicialLDLT (STVKC_CHOLMOD=OFF)")
+endif()
 # The renderer must run on an interpreter that has Jinja2 (scripts/setup.sh installs it).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 

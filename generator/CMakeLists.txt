@@ -61,6 +61,12 @@ stvkc_add_stage(scene PUBLIC stvkc_mesh Eigen3::Eigen PRIVATE tomlplusplus::toml
 # fem takes the boundary surface of tetrahedra from the runtime (stvk/surface.hpp), so that
 # tractions act on the faces an app draws.
 stvkc_add_stage(fem PUBLIC stvkc_scene Eigen3::Eigen stvk_runtime)
+if(STVKC_HAVE_CHOLMOD)
+  # Only sparse_spd_factor.cpp includes cholmod.h; the other stages see SparseSpdFactor.
+  target_include_directories(stvkc_fem PRIVATE ${CHOLMOD_INCLUDE_DIR})
+  target_compile_definitions(stvkc_fem PRIVATE STVKC_HAVE_CHOLMOD)
+  target_link_libraries(stvkc_fem PRIVATE ${CHOLMOD_LIBRARY} ${CMAKE_DL_LIBS})
+endif()
 stvkc_add_stage(basis PUBLIC stvkc_fem Eigen3::Eigen PRIVATE Spectra::Spectra)
 # reduced's evaluators take the runtime's settings (stvk/settings.hpp) in their headers.
 stvkc_add_stage(reduced PUBLIC stvkc_basis Eigen3::Eigen stvk_runtime)

@@ -79,7 +79,7 @@ Solved solve(const Bar& bar, const Material& mat, int count) {
   auto run = [&](const auto& fem) {
     s.K0 = fem.rest_stiffness();
     s.M = fem.mass();
-    const SparseLdlt ldlt(s.K0);
+    const SparseSpdFactor ldlt(s.K0);
     s.modes = linear_modes(s.K0, s.M, count, &ldlt);
   };
   with_fem(bar, mat, run);
@@ -228,7 +228,7 @@ MdBasis md_basis(const Bar& bar, const Material& mat, double gravity) {
   MdBasis b;
   auto run = [&](const auto& fem) {
     const SparseMatrix K0 = fem.rest_stiffness(), M = fem.mass();
-    const SparseLdlt ldlt(K0);
+    const SparseSpdFactor ldlt(K0);
     const Modes m = linear_modes(K0, M, 5, &ldlt);
     const Eigen::MatrixXd D = modal_derivatives(fem, K0, m.vectors, &ldlt);
     b.U = mass_pca(weighted_modes_and_derivatives(m.vectors, m.eigenvalues, D, M), M, 8, "basis");

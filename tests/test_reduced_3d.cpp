@@ -141,8 +141,8 @@ TEST(Basis3d, ModalDerivativesAreTheSecondOrderStaticResponse) {
   const Problem p = make_problem(parse_scene(text, "beam.toml"));
   const Fem& fem = *p.fem;
   const SparseMatrix K0 = fem.rest_stiffness(), M = fem.mass();
-  const Modes modes = linear_modes(K0, M, 3, p.K0_ldlt.get());
-  const Eigen::MatrixXd Phi = modal_derivatives(fem, K0, modes.vectors, p.K0_ldlt.get());
+  const Modes modes = linear_modes(K0, M, 3, p.K0_factor.get());
+  const Eigen::MatrixXd Phi = modal_derivatives(fem, K0, modes.vectors, p.K0_factor.get());
   StaticOptions so;
   so.tolerance = 1e-13;
   so.progress = false;

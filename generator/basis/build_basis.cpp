@@ -13,6 +13,14 @@
 
 namespace stvkc {
 
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
 Eigen::MatrixXd weighted_modes_and_derivatives(const Eigen::MatrixXd& modes,
                                                const Eigen::VectorXd& lambda,
                                                const Eigen::MatrixXd& derivatives,
@@ -33,6 +41,7 @@ Basis build_basis(const Problem& p, const BasisOptions& options) {
   const SparseMatrix M = fem.mass();
   const std::string scene_name = p.scene.file.filename().string();
   Basis b;
+  auto t = std::chrono::steady_clock::now();
   if (spec.file) {
     const std::string name = spec.file->filename().string();
     b.U = read_basis_file(*spec.file, name, fem.dofs());
@@ -46,6 +55,7 @@ Basis build_basis(const Problem& p, const BasisOptions& options) {
       mass_orthonormalize(check, M, name);
       b.mass_identity = false;
     }
+    b.seconds.pca = seconds_since(t);
     return b;
   }
   const int k = spec.linear_modes;
@@ -66,23 +76,28 @@ Basis build_basis(const Problem& p, const BasisOptions& options) {
         std::min(available, fem.num_free()), fem.num_free());
   Progress progress("basis", 3, options.progress);
   const SparseMatrix K0 = fem.rest_stiffness();
-  const SparseLdlt* K0_ldlt = p.K0_ldlt.get();
-  const Modes modes = linear_modes(K0, M, k, K0_ldlt);
+  const SparseSpdFactor* K0_factor = p.K0_factor.get();
+  t = std::chrono::steady_clock::now();
+  const Modes modes = linear_modes(K0, M, k, K0_factor);
+  b.seconds.modes = seconds_since(t);
   progress.update(1);
+  t = std::chrono::steady_clock::now();
   Eigen::MatrixXd derivatives;
-  if (spec.modal_derivatives) derivatives = modal_derivatives(fem, K0, modes.vectors, K0_ldlt);
+  if (spec.modal_derivatives) derivatives = modal_derivatives(fem, K0, modes.vectors, K0_factor);
+  b.seconds.derivatives = seconds_since(t);
   progress.update(2);
+  t = std::chrono::steady_clock::now();
   const Eigen::MatrixXd X =
       weighted_modes_and_derivatives(modes.vectors, modes.eigenvalues, derivatives, M);
   const std::string what = scene_name + ": [basis]";
   if (spec.load_vectors) {
     Eigen::MatrixXd forces(fem.num_free(), num_loads);
     for (int l = 0; l < num_loads; ++l) forces.col(l) = fem.dofs().restrict(p.loads[l].force);
-    const LoadVectors lv = static_load_vectors(K0, M, forces, scene_name, K0_ldlt);
+    const LoadVectors lv = static_load_vectors(K0, M, forces, scene_name, K0_factor);
     for (const std::string& n : lv.notes) fmt::print(stderr, "stvkc: warning: {}\n", n);
     if (spec.modal_derivatives) {
       const Eigen::MatrixXd D = weighted_load_derivatives(fem, K0, M, modes.vectors,
-                                                          modes.eigenvalues, lv.vectors, K0_ldlt);
+                                                          modes.eigenvalues, lv.vectors, K0_factor);
       Eigen::MatrixXd candidates(X.rows(), X.cols() + D.cols());
       candidates << X, D;
       b.U = basis_with_load_vectors(lv.vectors, candidates, M, spec.size, what);
@@ -93,6 +108,7 @@ Basis build_basis(const Problem& p, const BasisOptions& options) {
   } else {
     b.U = mass_pca(X, M, spec.size, what);
   }
+  b.seconds.pca = seconds_since(t);
   progress.update(3);
   b.info.kind = spec.modal_derivatives ? "modal_derivatives" : "modes";
   b.info.linear_modes = k;

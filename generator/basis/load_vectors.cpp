@@ -2,8 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/SparseCholesky>
-
 #include "basis/mass_pca.hpp"
 #include "basis/modal_derivatives.hpp"
 #include "common/error.hpp"
@@ -25,16 +23,16 @@ void deflate(Eigen::MatrixXd& Y, const Eigen::MatrixXd& L, const SparseMatrix& M
 
 LoadVectors static_load_vectors(const SparseMatrix& K0, const SparseMatrix& M,
                                 const Eigen::MatrixXd& forces, const std::string& what,
-                                const SparseLdlt* K0_ldlt) {
+                                const SparseSpdFactor* K0_factor) {
   LoadVectors out;
   out.vectors.resize(forces.rows(), 0);
   if (forces.cols() == 0) return out;
   Eigen::MatrixXd S;
-  if (K0_ldlt) {
-    S = K0_ldlt->solve(forces);
+  if (K0_factor) {
+    S = K0_factor->solve(forces);
   } else {
-    const SparseLdlt solver(K0);
-    if (solver.info() != Eigen::Success)
+    const SparseSpdFactor solver(K0);
+    if (!solver.ok())
       fail("{}: load vectors: K0 cannot be factorized; is the model constrained?", what);
     S = solver.solve(forces);
   }
@@ -67,7 +65,7 @@ LoadVectors static_load_vectors(const SparseMatrix& K0, const SparseMatrix& M,
 Eigen::MatrixXd weighted_load_derivatives(const Fem& fem, const SparseMatrix& K0,
                                           const SparseMatrix& M, const Eigen::MatrixXd& modes,
                                           const Eigen::VectorXd& lambda, const Eigen::MatrixXd& L,
-                                          const SparseLdlt* K0_ldlt) {
+                                          const SparseSpdFactor* K0_factor) {
   const int k = static_cast<int>(modes.cols()), nl = static_cast<int>(L.cols());
   Eigen::MatrixXd out(modes.rows(), k * nl);
   if (nl == 0) return out;
@@ -75,7 +73,7 @@ Eigen::MatrixXd weighted_load_derivatives(const Fem& fem, const SparseMatrix& K0
   // assembly per pair, small beside the factorization of K0 that all pairs share.
   Eigen::MatrixXd psi(modes.rows(), k + nl);
   psi << modes, L;
-  const Eigen::MatrixXd D = modal_derivatives(fem, K0, psi, K0_ldlt);
+  const Eigen::MatrixXd D = modal_derivatives(fem, K0, psi, K0_factor);
   for (int l = 0; l < nl; ++l) {
     const double lambda_s = L.col(l).dot(K0 * L.col(l));
     for (int i = 0; i < k; ++i)

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "fem/rest_factor.hpp"
+#include "fem/sparse_spd_factor.hpp"
 #include "fem/stvk_fem.hpp"
 
 namespace stvkc {
@@ -21,10 +21,10 @@ struct LoadVectors {
 // forces: free DOFs × loads. A load whose response is zero (it acts on fixed DOFs only) or lies in
 // the span of the earlier ones (loads with one pattern and different time windows) is left out
 // with a note; `what` names the scene in messages.
-// K0_ldlt (here and below): K0's factorization where the caller has it (Problem::K0_ldlt).
+// K0_factor (here and below): K0's factorization where the caller has it (Problem::K0_factor).
 LoadVectors static_load_vectors(const SparseMatrix& K0, const SparseMatrix& M,
                                 const Eigen::MatrixXd& forces, const std::string& what,
-                                const SparseLdlt* K0_ldlt = nullptr);
+                                const SparseSpdFactor* K0_factor = nullptr);
 
 // With modal derivatives: the derivatives of the k linear modes along each load vector s,
 // K0 Φ_is = −(∂K/∂u)[ψ_i] s, weighted as the modes' own pairs are with s counted as a mode whose
@@ -35,7 +35,7 @@ Eigen::MatrixXd weighted_load_derivatives(const Fem& fem, const SparseMatrix& K0
                                           const SparseMatrix& M, const Eigen::MatrixXd& modes,
                                           const Eigen::VectorXd& eigenvalues,
                                           const Eigen::MatrixXd& L,
-                                          const SparseLdlt* K0_ldlt = nullptr);
+                                          const SparseSpdFactor* K0_factor = nullptr);
 
 // The size-`size` basis [L  P]: the first min(size, cols(L)) load vectors, then the mass-PCA
 // directions P of the candidates X after their components along L are removed. Taking L whole is

@@ -1,21 +1,19 @@
 #include "basis/modal_derivatives.hpp"
 
-#include <Eigen/SparseCholesky>
-
 #include "common/error.hpp"
 #include "fem/stiffness_derivative.hpp"
 
 namespace stvkc {
 
 Eigen::MatrixXd modal_derivatives(const Fem& fem, const SparseMatrix& K0,
-                                  const Eigen::MatrixXd& modes, const SparseLdlt* K0_ldlt) {
+                                  const Eigen::MatrixXd& modes, const SparseSpdFactor* K0_factor) {
   const DofMap& dofs = fem.dofs();
   const Eigen::MatrixXd rhs_all = stiffness_derivatives(fem, dofs.expand_rows(modes));
   Eigen::MatrixXd rhs(dofs.num_free(), rhs_all.cols());
   for (int i = 0; i < dofs.num_free(); ++i) rhs.row(i) = -rhs_all.row(dofs.full_index(i));
-  if (K0_ldlt) return K0_ldlt->solve(rhs);
-  const SparseLdlt solver(K0);
-  if (solver.info() != Eigen::Success)
+  if (K0_factor) return K0_factor->solve(rhs);
+  const SparseSpdFactor solver(K0);
+  if (!solver.ok())
     fail("modal derivatives: K0 cannot be factorized; is the model constrained?");
   return solver.solve(rhs);
 }

@@ -3,14 +3,14 @@
 // response of the static equilibrium along two linear modes.
 #include <Eigen/Core>
 
-#include "fem/rest_factor.hpp"
+#include "fem/sparse_spd_factor.hpp"
 
 namespace stvkc {
 
 // modes: free DOFs × k. Returns free DOFs × k(k+1)/2 in pair order p(i, j) = j(j+1)/2 + i.
-// K0_ldlt: K0's factorization where the caller has it (Problem::K0_ldlt).
+// K0_factor: K0's factorization where the caller has it (Problem::K0_factor).
 Eigen::MatrixXd modal_derivatives(const Fem& fem, const SparseMatrix& K0,
                                   const Eigen::MatrixXd& modes,
-                                  const SparseLdlt* K0_ldlt = nullptr);
+                                  const SparseSpdFactor* K0_factor = nullptr);
 
 }  // namespace stvkc

@@ -3,7 +3,6 @@
 #include <Spectra/MatOp/SparseSymMatProd.h>
 #include <Spectra/SymGEigsShiftSolver.h>
 
-#include <Eigen/SparseCholesky>
 #include <cmath>
 #include <numbers>
 #include <utility>
@@ -44,25 +43,24 @@ Scaling unit_free_scaling(const SparseMatrix& K0, const SparseMatrix& M) {
   return s;
 }
 
-// y = (K̃ − σM̃)⁻¹ x with a sparse LDLᵀ: SPD at σ below the spectrum, and cheaper than the LU that
+// y = (K̃ − σM̃)⁻¹ x with a sparse Cholesky: SPD at σ below the spectrum, and cheaper than the LU that
 // Spectra's own SymShiftInvert uses for sparse matrices. Since K̃ − σM̃ = (K0 − σ k M̃) / k, the
 // caller's factorization of K0 serves σ = 0 for any scaling.
 class CholeskyShiftInvert {
  public:
   using Scalar = double;
   CholeskyShiftInvert(const SparseMatrix& K0, const SparseMatrix& M_scaled, double k,
-                      const SparseLdlt* K0_ldlt)
-      : K0_(K0), M_(M_scaled), k_(k), K0_ldlt_(K0_ldlt) {}
+                      const SparseSpdFactor* K0_factor)
+      : K0_(K0), M_(M_scaled), k_(k), K0_factor_(K0_factor) {}
   Eigen::Index rows() const { return K0_.rows(); }
   Eigen::Index cols() const { return K0_.cols(); }
   void set_shift(double sigma) {
-    if (sigma == 0.0 && K0_ldlt_) {
-      active_ = K0_ldlt_;
+    if (sigma == 0.0 && K0_factor_) {
+      active_ = K0_factor_;
       return;
     }
     const SparseMatrix A = K0_ - (sigma * k_) * M_;
-    solver_.compute(A);
-    if (solver_.info() != Eigen::Success)
+    if (!solver_.compute(A))
       fail("modes: K0 − σM cannot be factorized; is the model constrained against rigid motion?");
     active_ = &solver_;
   }
@@ -76,9 +74,9 @@ class CholeskyShiftInvert {
   const SparseMatrix& K0_;
   const SparseMatrix& M_;
   double k_;
-  const SparseLdlt* K0_ldlt_;
-  SparseLdlt solver_;
-  const SparseLdlt* active_ = &solver_;
+  const SparseSpdFactor* K0_factor_;
+  SparseSpdFactor solver_;
+  const SparseSpdFactor* active_ = &solver_;
 };
 
 }  // namespace
@@ -125,13 +123,13 @@ void check_modes(const SparseMatrix& K0, const SparseMatrix& M, const Modes& mod
 }
 
 Modes linear_modes(const SparseMatrix& K0, const SparseMatrix& M, int count,
-                   const SparseLdlt* K0_ldlt) {
+                   const SparseSpdFactor* K0_factor) {
   const int n = static_cast<int>(K0.rows());
   if (count < 1 || count >= n)
     fail("modes: {} modes asked for a model with {} free DOFs; ask for 1 to {}", count, n, n - 1);
   const Scaling scale = unit_free_scaling(K0, M);
   const SparseMatrix M_scaled = M / scale.m;
-  CholeskyShiftInvert op(K0, M_scaled, scale.k, K0_ldlt);
+  CholeskyShiftInvert op(K0, M_scaled, scale.k, K0_factor);
   Spectra::SparseSymMatProd<double> Bop(M_scaled);
   const int ncv = std::min(n, std::max(2 * count + 1, count + 20));
   Spectra::SymGEigsShiftSolver<CholeskyShiftInvert, Spectra::SparseSymMatProd<double>,

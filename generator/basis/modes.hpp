@@ -4,7 +4,7 @@
 // problem scaled to unit-free size and checked pair by pair before they are returned.
 #include <Eigen/Core>
 
-#include "fem/rest_factor.hpp"
+#include "fem/sparse_spd_factor.hpp"
 
 namespace stvkc {
 
@@ -14,10 +14,10 @@ struct Modes {
   Eigen::VectorXd frequencies_hz() const;
 };
 
-// K0_ldlt: K0's factorization where the caller has it (Problem::K0_ldlt), used for the shift σ = 0
+// K0_factor: K0's factorization where the caller has it (Problem::K0_factor), used for the shift σ = 0
 // instead of factorizing again. Fails (Error) when a pair misses the tolerances below.
 Modes linear_modes(const SparseMatrix& K0, const SparseMatrix& M, int count,
-                   const SparseLdlt* K0_ldlt = nullptr);
+                   const SparseSpdFactor* K0_factor = nullptr);
 
 // How far each pair is from an exact one: the normwise backward error
 // ‖K0 ψ − λ M ψ‖₂ / (‖K0‖₁ ‖ψ‖₂), with the 1-norm (largest column sum, an upper bound on the

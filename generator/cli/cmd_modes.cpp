@@ -15,7 +15,7 @@ int cmd_modes(const ModesArgs& o) {
   if (o.n >= free)
     fail("{}: modes -n {} asks for {} modes of a mesh with {} free DOFs; ask for 1 to {}", o.scene,
          o.n, o.n, free, free - 1);
-  const Modes m = linear_modes(p.fem->rest_stiffness(), p.fem->mass(), o.n, p.K0_ldlt.get());
+  const Modes m = linear_modes(p.fem->rest_stiffness(), p.fem->mass(), o.n, p.K0_factor.get());
   for (double f : m.frequencies_hz()) fmt::print("{}\n", f);
   return 0;
 }

@@ -6,6 +6,7 @@
 
 #include "cli/commands.hpp"
 #include "common/peak_memory.hpp"
+#include "common/work_limits.hpp"
 #include "fem/problem.hpp"
 #include "model/model_file.hpp"
 #include "reduced/precompute.hpp"
@@ -54,8 +55,17 @@ int cmd_precompute(const PrecomputeArgs& a) {
     o.threads = a.threads;
     PrecomputeTimings t;
     m = precompute(p, o, &t);
-    fmt::print(stderr, "precompute: r = {} ({} basis), basis {:.3f} s, coefficients {:.3f} s\n",
-               m.r, m.basis.kind, t.basis_seconds, t.coefficient_seconds);
+    const SparseSpdFactor& f = *p.K0_factor;
+    fmt::print(stderr, "precompute: K0: {}, n = {}, nnz(L) = {} ({}), {:.3f} s\n", f.method(),
+               f.rows(), f.factor_nonzeros(), human_bytes(f.factor_bytes()),
+               p.seconds.factorization);
+    fmt::print(stderr,
+               "precompute: r = {} ({} basis); read and check {:.3f} s, assembly {:.3f} s, "
+               "K0 factorization {:.3f} s, basis {:.3f} s (modes {:.3f} s, modal derivatives "
+               "{:.3f} s, mass-PCA {:.3f} s), coefficients {:.3f} s\n",
+               m.r, m.basis.kind, p.seconds.read_and_check, p.seconds.assembly,
+               p.seconds.factorization, t.basis_seconds, t.basis_phases.modes,
+               t.basis_phases.derivatives, t.basis_phases.pca, t.coefficient_seconds);
   }
   write_model(m, out);
   fs::path bin = out;

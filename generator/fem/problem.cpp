@@ -1,6 +1,6 @@
 #include "fem/problem.hpp"
 
-#include <Eigen/SparseCholesky>
+#include <chrono>
 
 #include "common/error.hpp"
 #include "fem/element_materials.hpp"
@@ -11,7 +11,16 @@
 
 namespace stvkc {
 
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
 Problem make_problem(Scene scene) {
+  const auto t_read = std::chrono::steady_clock::now();
   Mesh mesh = read_mesh(scene.mesh_file, scene.mesh_file.filename().string());
   check_mesh(mesh);
   check_scene_dimension(scene, mesh);
@@ -22,6 +31,8 @@ Problem make_problem(Scene scene) {
         scene.file.filename().string());
   const std::vector<int> fixed = fixed_dofs(mesh, scene);
   Problem p;
+  p.seconds.read_and_check = seconds_since(t_read);
+  const auto t_assembly = std::chrono::steady_clock::now();
   ElementMaterials em = element_materials(scene, mesh);
   if (mesh.dim == 3)
     p.fem = std::make_unique<StvkFem<3>>(mesh, em.materials, em.element_material, fixed);
@@ -31,8 +42,8 @@ Problem make_problem(Scene scene) {
     fail("{}: every vertex is constrained; nothing can move", scene.file.filename().string());
   // Constraints that leave a rigid motion free (one fixed vertex: a rotation about it; a part of
   // the mesh no constraint reaches) make K0 singular, and every solver would then fail with a
-  // message about something else. The LDLᵀ pivots tell: the smallest is at round-off (≈1e-14 of
-  // the largest) for a rigid mode, and ≥ 1e-5 of it for the example scenes.
+  // message about something else. The pivots tell: the smallest is at round-off (≈1e-14 of the
+  // largest) for a rigid mode, and ≥ 1e-5 of it for the example scenes.
   {
     const SparseMatrix K0 = p.fem->rest_stiffness(), M = p.fem->mass();
     if (!K0.coeffs().allFinite() || !M.coeffs().allFinite() || !(M.diagonal().minCoeff() > 0)) {
@@ -43,15 +54,18 @@ Problem make_problem(Scene scene) {
           "check the units (SI: Pa, kg/m^3, m)",
           scene.file.filename().string(), m.youngs_modulus, m.density, m.thickness);
     }
-    auto ldlt = std::make_shared<SparseLdlt>(K0);
-    if (ldlt->info() != Eigen::Success ||
-        !(ldlt->vectorD().minCoeff() > 1e-11 * ldlt->vectorD().maxCoeff()))
+    p.seconds.assembly = seconds_since(t_assembly);
+    const auto t_factor = std::chrono::steady_clock::now();
+    auto factor = std::make_shared<SparseSpdFactor>();
+    factor->analyze(K0);
+    if (!factor->factorize(K0) || !(factor->pivot_ratio() > 1e-11))
       fail(
           "{}: the [[constraints]] leave the body free to move rigidly (its stiffness is "
           "singular), e.g. rotate about a single fixed vertex, or a part of the mesh is held by "
           "no constraint; fix at least two vertices of every connected part",
           scene.file.filename().string());
-    p.K0_ldlt = std::move(ldlt);
+    p.K0_factor = std::move(factor);
+    p.seconds.factorization = seconds_since(t_factor);
   }
   p.loads = assemble_loads(*p.fem, scene);
   p.scene = std::move(scene);

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "fem/loads.hpp"
-#include "fem/rest_factor.hpp"
+#include "fem/sparse_spd_factor.hpp"
 #include "fem/stvk_fem.hpp"
 #include "mesh/mesh.hpp"
 #include "scene/scene.hpp"
@@ -16,7 +16,12 @@ struct Problem {
   Scene scene;
   std::unique_ptr<Fem> fem;
   std::vector<NodalLoad> loads;
-  std::shared_ptr<const SparseLdlt> K0_ldlt;  // factorized by make_problem; shared, not copied
+  std::shared_ptr<const SparseSpdFactor> K0_factor;  // factorized by make_problem; shared, not copied
+  // Wall clock of make_problem's phases, for the precompute's log: reading the mesh with its
+  // checks, assembling the FEM with K0 and M, and the factorization of K0.
+  struct Seconds {
+    double read_and_check = 0, assembly = 0, factorization = 0;
+  } seconds;
   const Mesh& mesh() const { return fem->mesh(); }
 };
 

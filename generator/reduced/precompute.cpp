@@ -93,7 +93,10 @@ ReducedModel precompute(const Problem& p, const PrecomputeOptions& options,
   BasisOptions bo;
   bo.progress = options.progress;
   const Basis basis = build_basis(p, bo);
-  if (timings) timings->basis_seconds = seconds_since(t0);
+  if (timings) {
+    timings->basis_seconds = seconds_since(t0);
+    timings->basis_phases = basis.seconds;
+  }
   return reduce(p, basis, options, timings);
 }
 

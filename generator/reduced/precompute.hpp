@@ -14,6 +14,7 @@ struct PrecomputeOptions {
 
 struct PrecomputeTimings {
   double basis_seconds = 0.0;
+  Basis::Seconds basis_phases;
   double coefficient_seconds = 0.0;
 };
 
