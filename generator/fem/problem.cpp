@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "common/error.hpp"
+#include "common/work_limits.hpp"
 #include "fem/element_materials.hpp"
 #include "mesh/mesh_check.hpp"
 #include "mesh/mesh_io.hpp"
@@ -58,6 +59,18 @@ Problem make_problem(Scene scene) {
     const auto t_factor = std::chrono::steady_clock::now();
     auto factor = std::make_shared<SparseSpdFactor>();
     factor->analyze(K0);
+    // The factor is the precompute's largest allocation after the coefficient tables, and its
+    // size is known from the symbolic analysis alone: refuse a mesh too large here, before the
+    // numeric work (the precompute adds the tables to it, reduced/precompute.cpp).
+    const auto limit = limit_from_environment(kMaxMemorySetting, kMaxPrecomputeBytes);
+    if (factor->factor_bytes() > static_cast<double>(limit))
+      fail(
+          "{}: the Cholesky factor of K0 ({} free DOFs, {} nonzeros after ordering) needs about "
+          "{}, more than the limit of {}; use a coarser mesh, or set {} to a number of bytes if "
+          "this machine has the memory",
+          scene.file.filename().string(), factor->rows(), factor->factor_nonzeros(),
+          human_bytes(factor->factor_bytes()), human_bytes(static_cast<double>(limit)),
+          kMaxMemorySetting);
     if (!factor->factorize(K0) || !(factor->pivot_ratio() > 1e-11))
       fail(
           "{}: the [[constraints]] leave the body free to move rigidly (its stiffness is "

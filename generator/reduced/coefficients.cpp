@@ -133,16 +133,19 @@ double coefficient_bytes(long r, long num_dofs, long block_elements) {
                 static_cast<double>(num_dofs) * R);
 }
 
-void check_coefficient_memory(long r, long num_dofs, const std::string& where) {
-  const double need = coefficient_bytes(r, num_dofs);
+void check_coefficient_memory(long r, long num_dofs, const std::string& where,
+                              double factor_bytes) {
+  // K0's factor stays alive while the tables are built (the Problem holds it).
+  const double need = coefficient_bytes(r, num_dofs) + factor_bytes;
   const auto limit = limit_from_environment(kMaxMemorySetting, kMaxPrecomputeBytes);
   if (need > static_cast<double>(limit)) {
     const double P = static_cast<double>(r) * (r + 1) / 2;
     fail(
-        "{}: r = {} needs about {} for the coefficient tables (C4 alone holds {:.1e} numbers), "
-        "more than the limit of {}; lower the basis size, or set {} to a number of bytes if "
-        "this machine has the memory",
-        where, r, human_bytes(need), P * (P + 1) / 2, human_bytes(static_cast<double>(limit)),
+        "{}: r = {} needs about {} for the coefficient tables (C4 alone holds {:.1e} numbers) "
+        "and K0's factor ({}), more than the limit of {}; lower the basis size, or set {} to a "
+        "number of bytes if this machine has the memory",
+        where, r, human_bytes(need), P * (P + 1) / 2, human_bytes(factor_bytes),
+        human_bytes(static_cast<double>(limit)),
         kMaxMemorySetting);
   }
 }

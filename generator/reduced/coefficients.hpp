@@ -34,7 +34,8 @@ double coefficient_bytes(long r, long num_dofs, long block_elements = 256);
 
 // Refuses (Error) an r whose coefficient_bytes exceed the memory limit (kMaxPrecomputeBytes or
 // STVKC_MAX_MEMORY_BYTES); `where` starts the message ("beam.toml: basis.size = 300").
-void check_coefficient_memory(long r, long num_dofs, const std::string& where);
+void check_coefficient_memory(long r, long num_dofs, const std::string& where,
+                              double factor_bytes = 0.0);
 
 // U: all DOFs × r (constrained rows zero). Instantiated for Dim = 2 and 3.
 template <int Dim>

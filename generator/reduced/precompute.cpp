@@ -42,7 +42,8 @@ ReducedModel reduce(const Problem& p, const Basis& basis, const PrecomputeOption
   m.r = static_cast<int>(m.U.cols());
   const auto t0 = std::chrono::steady_clock::now();
   check_coefficient_memory(m.r, fem.dofs().num_dofs(),
-                           fmt::format("{}: a basis of {} vectors", p.scene.file.string(), m.r));
+                           fmt::format("{}: a basis of {} vectors", p.scene.file.string(), m.r),
+                           p.K0_factor ? p.K0_factor->factor_bytes() : 0.0);
   CoefficientOptions co;
   co.progress = options.progress;
   co.threads = options.threads;
@@ -89,7 +90,8 @@ ReducedModel precompute(const Problem& p, const PrecomputeOptions& options,
   if (!p.scene.basis.file)
     check_coefficient_memory(
         p.scene.basis.size, p.fem->dofs().num_dofs(),
-        fmt::format("{}: basis.size = {}", p.scene.file.string(), p.scene.basis.size));
+        fmt::format("{}: basis.size = {}", p.scene.file.string(), p.scene.basis.size),
+        p.K0_factor ? p.K0_factor->factor_bytes() : 0.0);
   BasisOptions bo;
   bo.progress = options.progress;
   const Basis basis = build_basis(p, bo);
