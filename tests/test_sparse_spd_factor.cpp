@@ -61,8 +61,8 @@ TEST(SparseSpdFactor, SingularMatrixFailsOrShowsARoundOffPivot) {
   SparseMatrix A(n, n);
   std::vector<Eigen::Triplet<double>> t;
   for (int i = 0; i + 1 < n; ++i)
-    for (auto [r, c, v] : {std::tuple{i, i, 1.0}, {i + 1, i + 1, 1.0}, {i, i + 1, -1.0},
-                           {i + 1, i, -1.0}})
+    for (auto [r, c, v] :
+         {std::tuple{i, i, 1.0}, {i + 1, i + 1, 1.0}, {i, i + 1, -1.0}, {i + 1, i, -1.0}})
       t.emplace_back(r, c, v);
   A.setFromTriplets(t.begin(), t.end());
   SparseSpdFactor singular;
@@ -116,8 +116,7 @@ TEST(SparseSpdFactor, ModelBytesDoNotDependOnTheThreadCount) {
     EXPECT_FALSE(a.empty());
     EXPECT_TRUE(a == b) << ext << " differs between 1 and 2 threads";
   }
-  EXPECT_NE(log[0].find(fmt::format("K0: {}, n = ", SparseSpdFactor::method())),
-            std::string::npos)
+  EXPECT_NE(log[0].find(fmt::format("K0: {}, n = ", SparseSpdFactor::method())), std::string::npos)
       << log[0];
   fs::remove_all(dir);
 }

@@ -10,16 +10,9 @@
 #include "common/error.hpp"
 #include "common/pairs.hpp"
 #include "common/progress.hpp"
+#include "common/seconds_since.hpp"
 
 namespace stvkc {
-
-namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
 
 Eigen::MatrixXd weighted_modes_and_derivatives(const Eigen::MatrixXd& modes,
                                                const Eigen::VectorXd& lambda,

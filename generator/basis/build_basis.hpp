@@ -2,7 +2,6 @@
 // The reduced basis of a scene, from its [basis] table: linear modes, optionally with modal
 // derivatives, reduced by mass-PCA; or a user basis from a file.
 #include <Eigen/Core>
-#include <chrono>
 
 #include "basis/basis_info.hpp"
 #include "fem/problem.hpp"
@@ -13,8 +12,8 @@ struct Basis {
   Eigen::MatrixXd U;          // free DOFs × r
   bool mass_identity = true;  // Uᵀ M U = I
   BasisInfo info;
-  // Wall clock of the phases, for the precompute's log (zero for a phase that did not run; a
-  // basis file is read in `pca`'s place).
+  // Wall clock of the phases, for the precompute's log (zero for a phase that did not run; `pca`
+  // holds the load vectors too when the scene asks for them, and the reading of a basis file).
   struct Seconds {
     double modes = 0, derivatives = 0, pca = 0;
   } seconds;

@@ -13,8 +13,7 @@ Eigen::MatrixXd modal_derivatives(const Fem& fem, const SparseMatrix& K0,
   for (int i = 0; i < dofs.num_free(); ++i) rhs.row(i) = -rhs_all.row(dofs.full_index(i));
   if (K0_factor) return K0_factor->solve(rhs);
   const SparseSpdFactor solver(K0);
-  if (!solver.ok())
-    fail("modal derivatives: K0 cannot be factorized; is the model constrained?");
+  if (!solver.ok()) fail("modal derivatives: K0 cannot be factorized; is the model constrained?");
   return solver.solve(rhs);
 }
 

@@ -43,8 +43,8 @@ Scaling unit_free_scaling(const SparseMatrix& K0, const SparseMatrix& M) {
   return s;
 }
 
-// y = (K̃ − σM̃)⁻¹ x with a sparse Cholesky: SPD at σ below the spectrum, and cheaper than the LU that
-// Spectra's own SymShiftInvert uses for sparse matrices. Since K̃ − σM̃ = (K0 − σ k M̃) / k, the
+// y = (K̃ − σM̃)⁻¹ x with a sparse Cholesky: SPD at σ below the spectrum, and cheaper than the LU
+// that Spectra's own SymShiftInvert uses for sparse matrices. Since K̃ − σM̃ = (K0 − σ k M̃) / k, the
 // caller's factorization of K0 serves σ = 0 for any scaling.
 class CholeskyShiftInvert {
  public:

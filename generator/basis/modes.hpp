@@ -14,8 +14,8 @@ struct Modes {
   Eigen::VectorXd frequencies_hz() const;
 };
 
-// K0_factor: K0's factorization where the caller has it (Problem::K0_factor), used for the shift σ = 0
-// instead of factorizing again. Fails (Error) when a pair misses the tolerances below.
+// K0_factor: K0's factorization where the caller has it (Problem::K0_factor), used for the shift
+// σ = 0 instead of factorizing again. Fails (Error) when a pair misses the tolerances below.
 Modes linear_modes(const SparseMatrix& K0, const SparseMatrix& M, int count,
                    const SparseSpdFactor* K0_factor = nullptr);
 

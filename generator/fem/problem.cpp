@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "common/error.hpp"
+#include "common/seconds_since.hpp"
 #include "common/work_limits.hpp"
 #include "fem/element_materials.hpp"
 #include "mesh/mesh_check.hpp"
@@ -11,14 +12,6 @@
 #include "scene/selection.hpp"
 
 namespace stvkc {
-
-namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
 
 Problem make_problem(Scene scene) {
   const auto t_read = std::chrono::steady_clock::now();

@@ -16,7 +16,8 @@ struct Problem {
   Scene scene;
   std::unique_ptr<Fem> fem;
   std::vector<NodalLoad> loads;
-  std::shared_ptr<const SparseSpdFactor> K0_factor;  // factorized by make_problem; shared, not copied
+  // Factorized by make_problem; shared, not copied.
+  std::shared_ptr<const SparseSpdFactor> K0_factor;
   // Wall clock of make_problem's phases, for the precompute's log: reading the mesh with its
   // checks, assembling the FEM with K0 and M, and the factorization of K0.
   struct Seconds {

@@ -139,9 +139,7 @@ double SparseSpdFactor::pivot_ratio() const {
   return impl_->factorized ? pivot_ratio_of(impl_->solver) : 0.0;
 }
 
-long SparseSpdFactor::factor_nonzeros() const {
-  return impl_->lnz;
-}
+long SparseSpdFactor::factor_nonzeros() const { return impl_->lnz; }
 
 double SparseSpdFactor::factor_bytes() const {
   return impl_->analyzed ? bytes_of(impl_->solver) : 0.0;

@@ -145,8 +145,7 @@ void check_coefficient_memory(long r, long num_dofs, const std::string& where,
         "and K0's factor ({}), more than the limit of {}; lower the basis size, or set {} to a "
         "number of bytes if this machine has the memory",
         where, r, human_bytes(need), P * (P + 1) / 2, human_bytes(factor_bytes),
-        human_bytes(static_cast<double>(limit)),
-        kMaxMemorySetting);
+        human_bytes(static_cast<double>(limit)), kMaxMemorySetting);
   }
 }
 

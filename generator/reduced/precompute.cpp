@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 
+#include "common/seconds_since.hpp"
 #include "common/sha256.hpp"
 #include "mesh/mesh_io.hpp"
 #include "reduced/coefficients.hpp"
@@ -24,10 +25,6 @@ std::string relative_scene_path(const std::filesystem::path& scene) {
   const std::filesystem::path rel = scene.lexically_proximate(std::filesystem::current_path());
   if (rel.is_relative() && !rel.empty() && *rel.begin() != "..") return rel.generic_string();
   return scene.filename().generic_string();
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace
