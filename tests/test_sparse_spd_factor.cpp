@@ -10,6 +10,7 @@
 #include <Eigen/SparseCholesky>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -77,7 +78,8 @@ TEST(SparseSpdFactor, SingularMatrixFailsOrShowsARoundOffPivot) {
 // The factor's size is known from the analysis, so a mesh whose factor exceeds the memory limit
 // is refused before the numeric factorization, with the estimate and the variable that raises it.
 TEST(SparseSpdFactor, FactorAboveTheMemoryLimitIsRefusedUpFront) {
-  const SparseSpdFactor& f = *load_problem(kScene3d).K0_factor;
+  const std::shared_ptr<const SparseSpdFactor> factor = load_problem(kScene3d).K0_factor;
+  const SparseSpdFactor& f = *factor;
   const auto below = static_cast<long>(f.factor_bytes() / 2);
   ASSERT_EQ(setenv(kMaxMemorySetting, std::to_string(below).c_str(), 1), 0);
   try {
@@ -101,18 +103,20 @@ TEST(SparseSpdFactor, ModelBytesDoNotDependOnTheThreadCount) {
   fs::create_directories(dir);
   std::string log[2];
   for (int threads : {1, 2}) {
+    // The same file name in two folders: the header names its payload file.
+    fs::create_directories(dir / fmt::format("t{}", threads));
     const fs::path err = dir / fmt::format("err{}.txt", threads);
     const std::string cmd = fmt::format(
         "OMP_NUM_THREADS={0} OPENBLAS_NUM_THREADS={0} '{1}/stvkc' precompute '{2}' -o "
-        "'{3}/model{0}' --size 12 --threads {0} --quiet 2>'{4}'",
+        "'{3}/t{0}/model' --size 12 --threads {0} --quiet 2>'{4}'",
         threads, STVKC_BINARY_DIR, kScene3d, dir.string(), err.string());
     const int status = std::system(cmd.c_str());
     ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd << "\n" << read_bytes(err);
     log[threads - 1] = read_bytes(err);
   }
   for (const char* ext : {".json", ".bin"}) {
-    const std::string a = read_bytes(dir / fmt::format("model1{}", ext));
-    const std::string b = read_bytes(dir / fmt::format("model2{}", ext));
+    const std::string a = read_bytes(dir / "t1" / fmt::format("model{}", ext));
+    const std::string b = read_bytes(dir / "t2" / fmt::format("model{}", ext));
     EXPECT_FALSE(a.empty());
     EXPECT_TRUE(a == b) << ext << " differs between 1 and 2 threads";
   }

@@ -101,6 +101,9 @@ struct SparseSpdFactor::Impl {
 SparseSpdFactor::SparseSpdFactor() : impl_(std::make_unique<Impl>()) {
 #ifdef STVKC_HAVE_CHOLMOD
   pin_blas_threads();
+  // A matrix that is not positive definite is the caller's to report (make_problem names the
+  // constraints); CHOLMOD's own warning on stderr would only precede that message.
+  impl_->solver.cholmod().print = 0;
 #endif
 }
 
