@@ -7,7 +7,8 @@
 # At build time `stvkc precompute <scene> -o <bindir>/<target>/<name>.json` writes the model file
 # (with MODEL, a saved model is used as it is, or cut to SIZE coordinates), then the renderer writes
 # <name>.hpp (and <name>.cpp for the table form or an embedded mesh) into <bindir>/<target>/. Both
-# steps re-run when their inputs change: the scene, its mesh (and basis file), the templates, the
+# steps re-run when their inputs change: the scene and every file the precompute read (its
+# depfile: the mesh, a .ele, .veg includes, .bou files, a basis file), the templates, the
 # renderer. <target> is a STATIC library when a .cpp is emitted, else an INTERFACE library; it
 # links stvkc::runtime and puts <bindir>/<target> on the include path: `#include "<name>.hpp"`.
 #
@@ -137,13 +138,22 @@ function(stvk_add_model target)
   # The scene path the model (and so the generated preamble) records: relative to the project,
   # never absolute, so the generated code does not depend on where the tree is checked out.
   file(RELATIVE_PATH _input_rel "${CMAKE_SOURCE_DIR}" "${_input}")
+  # Every file the precompute read (a .bou, a .veg include, a TetGen .ele, a basis file, ...)
+  # comes back in its depfile, so an edit to any of them re-runs it: the C++ readers are the one
+  # list of what a scene depends on (docs/model_format.md, "Inputs").
+  set(_depfile_args)
+  set(_depfile_flag)
+  if(CMAKE_GENERATOR MATCHES "Ninja|Makefiles")
+    set(_depfile_args DEPFILE "${_dir}/${_name}.d")
+    set(_depfile_flag --depfile "${_dir}/${_name}.d")
+  endif()
   if(ARG_SCENE OR ARG_SIZE)
     add_custom_command(
       OUTPUT "${_json}" "${_bin}"
       COMMAND "${CMAKE_COMMAND}" -E make_directory "${_dir}"
       COMMAND $<TARGET_FILE:${_exe}> precompute "${_input_rel}" -o "${_json}" ${_size_args}
-              --quiet
-      DEPENDS "${_input}" ${_depends} ${_exe}
+              ${_depfile_flag} --quiet
+      DEPENDS "${_input}" ${_depends} ${_exe} ${_depfile_args}
       WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}"
       COMMENT "stvkc precompute ${_input_rel} -> ${target}/${_name}.json"
       VERBATIM)

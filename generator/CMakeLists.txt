@@ -55,6 +55,23 @@ list(GET _eigen_include 0 _eigen_include)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/common/tool_paths.cpp PROPERTIES
   COMPILE_DEFINITIONS "STVKC_PYTHON=\"${Python3_EXECUTABLE}\";STVKC_RENDER_SCRIPT=\"${CMAKE_CURRENT_SOURCE_DIR}/render\";STVKC_RUNTIME_INCLUDE=\"${PROJECT_SOURCE_DIR}/runtime\";STVKC_EIGEN_INCLUDE=\"${_eigen_include}\";STVKC_CXX=\"${CMAKE_CXX_COMPILER}\";STVKC_SOLVER_DRIVER=\"${CMAKE_CURRENT_SOURCE_DIR}/report_driver/solver_driver.cpp\"")
 target_compile_definitions(stvkc_common PUBLIC STVKC_VERSION="${PROJECT_VERSION}")
+# The macros a model may not be named after (LONG_MAX, ENOENT, M_E, EIGEN_PI, ...), listed at
+# build time by the compiler itself after the standard headers, Eigen and the runtime
+# (common/list_macro_names.py), into the build tree; common/cxx_name.hpp includes the list.
+set(_stvkc_names_include "${CMAKE_CURRENT_BINARY_DIR}/names_include")
+set(_stvkc_macro_names "${_stvkc_names_include}/common/cxx_macro_names.inc")
+file(GLOB _stvkc_runtime_headers CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/runtime/stvk/*.hpp")
+add_custom_command(
+  OUTPUT "${_stvkc_macro_names}"
+  COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/common/list_macro_names.py"
+          --cxx "${CMAKE_CXX_COMPILER}" --eigen "${_eigen_include}"
+          --runtime "${PROJECT_SOURCE_DIR}/runtime" -o "${_stvkc_macro_names}"
+  DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/common/list_macro_names.py" ${_stvkc_runtime_headers}
+  COMMENT "Listing the macros of the standard headers, Eigen and the runtime"
+  VERBATIM)
+add_custom_target(stvkc_macro_names DEPENDS "${_stvkc_macro_names}")
+add_dependencies(stvkc_common stvkc_macro_names)
+target_include_directories(stvkc_common PUBLIC $<BUILD_INTERFACE:${_stvkc_names_include}>)
 
 stvkc_add_stage(mesh PUBLIC stvkc_common Eigen3::Eigen)
 stvkc_add_stage(scene PUBLIC stvkc_mesh Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus)

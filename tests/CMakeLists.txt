@@ -118,6 +118,12 @@ add_test(NAME embed_example
                  -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${PROJECT_BINARY_DIR}/embed_example
                  -DPYTHON=${Python3_EXECUTABLE} -P ${PROJECT_SOURCE_DIR}/tests/render/embed_example.cmake)
 set_tests_properties(embed_example PROPERTIES TIMEOUT 1200)
+# An edited .bou or .veg include re-runs a stvk_add_model precompute (its depfile).
+add_test(NAME depfile_rebuild
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK=${PROJECT_BINARY_DIR}/depfile_rebuild -DPYTHON=${Python3_EXECUTABLE}
+                 -P ${PROJECT_SOURCE_DIR}/tests/render/depfile_rebuild.cmake)
+set_tests_properties(depfile_rebuild PROPERTIES TIMEOUT 600)
 # examples/interactive the same way, then a scripted session under Xvfb checked on its screenshots.
 add_test(NAME interactive_app
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}

@@ -489,9 +489,9 @@ TEST_F(BadInput, BadBasisFiles) {
 TEST_F(BadInput, ModelOfAnotherVersionOrTruncated) {
   write_model();
   const std::string header = slurp(dir_ / "m.json"), payload = slurp(dir_ / "m.bin");
-  write("m.json", replaced(header, "\"format_version\": 2", "\"format_version\": 3"));
-  expect_model_error({"m.json: model format version 3, but this stvkc reads versions 1 and 2"});
-  expect_error("precompute m.json --size 2 -o cut.json", {"m.json: model format version 3"});
+  write("m.json", replaced(header, "\"format_version\": 3", "\"format_version\": 4"));
+  expect_model_error({"m.json: model format version 4, but this stvkc reads versions 1, 2 and 3"});
+  expect_error("precompute m.json --size 2 -o cut.json", {"m.json: model format version 4"});
   write("m.json", header.substr(0, header.size() / 2));
   expect_model_error({"m.json: not a valid model header (JSON error at byte"});
   write("m.json", header);
@@ -638,7 +638,7 @@ TEST_F(BadInput, StaleModelIsRefused) {
   write("beam.msh", slurp(kBeam));
   write("beam.toml", beam_scene("beam.msh") + "# edited\n");
   expect_error("static beam.toml --reduced --model m.json",
-               {"m.json: precomputed from another version of the scene beam.toml",
+               {"m.json: precomputed from another version of the scene file beam.toml",
                 "re-run `stvkc precompute beam.toml -o m.json`"});
   // Triangle files: the scene names the .ele, but an edited .node changes the mesh as much.
   write_grid(dir_ / "grid", 2, 1);
@@ -647,7 +647,68 @@ TEST_F(BadInput, StaleModelIsRefused) {
   expect_ok("static grid.toml --reduced --model g.json --quiet");
   write("grid.node", replaced(slurp(dir_ / "grid.node"), "5 1 1", "5 1.1 1"));
   expect_error("static grid.toml --reduced --model g.json",
-               {"g.json: precomputed from another version of the mesh", "grid.ele"});
+               {"g.json: precomputed from another version of the mesh file grid.node"});
+}
+
+// Every file that shapes a model is in its provenance (provenance.inputs), as read: an edit to
+// any one refuses --model naming that file, and `stvkc inputs` and `precompute --depfile` list
+// it. A moved clamp in a .bou, an edited .veg *INCLUDE or TetGen/Triangle .ele used to run with
+// the old model and exit 0.
+TEST_F(BadInput, StaleModelOfAnyInputIsRefused) {
+  const auto lists = [&](const std::string& text, const std::vector<std::string>& files) {
+    for (const std::string& f : files)
+      EXPECT_NE(text.find((dir_ / f).string()), std::string::npos) << f << " in:\n" << text;
+  };
+  const auto refused = [&](const std::string& scene, const std::string& what) {
+    expect_error(fmt::format("static {} --reduced --model m.json", scene),
+                 {"m.json: precomputed from another version of the " + what,
+                  fmt::format("re-run `stvkc precompute {} -o m.json`", scene)});
+  };
+  // Vega: the mesh through an *INCLUDE, the clamp from a .bou.
+  const fs::path bar = kSource / "examples/two_material_bar";
+  write("part.veg", slurp(bar / "bar.veg"));
+  write("main.veg", "*INCLUDE part.veg\n");
+  const std::string clamp = slurp(bar / "bar.bou");
+  write("clamp.bou", clamp);
+  write("v.toml",
+        "name = \"bar\"\n[mesh]\nfile = \"main.veg\"\n[[constraints]]\nfile = \"clamp.bou\"\n"
+        "[[loads]]\nkind = \"gravity\"\nacceleration = [0.0, 0.0, -9.81]\n"
+        "[basis]\nlinear_modes = 3\nsize = 4\n");
+  expect_ok("precompute v.toml -o m.json --depfile m.d --quiet");
+  lists(slurp(dir_ / "m.d"), {"m.json:", "v.toml", "main.veg", "part.veg", "clamp.bou"});
+  lists(stvkc("inputs v.toml").output, {"v.toml", "main.veg", "part.veg", "clamp.bou"});
+  expect_ok("static v.toml --reduced --model m.json --quiet");
+  write("part.veg", slurp(bar / "bar.veg") + "# edited\n");
+  refused("v.toml", "mesh file part.veg");
+  write("part.veg", slurp(bar / "bar.veg"));
+  write("clamp.bou", replaced(clamp, " 169,", ""));  // the clamp moved: one vertex fewer
+  refused("v.toml", "fixed-vertex file clamp.bou");
+  write("clamp.bou", clamp);
+  expect_ok("static v.toml --reduced --model m.json --quiet");
+  // Triangle files: the scene names the .node; the .ele beside it is an input as much.
+  write_grid(dir_ / "grid", 2, 1);
+  write("g.toml", beam_scene("grid.node"));
+  expect_ok("precompute g.toml -o m.json --quiet");
+  lists(stvkc("inputs g.toml").output, {"g.toml", "grid.node", "grid.ele"});
+  write("grid.ele", slurp(dir_ / "grid.ele") + "# edited\n");
+  refused("g.toml", "mesh file grid.ele");
+  // A basis file.
+  write_grid(dir_ / "grid", 2, 1);
+  std::string rows;  // rows 0, 1, 6, 7 are the clamped vertices 0 and 3
+  for (int d = 0; d < 12; ++d)
+    rows += (d == 0 || d == 1 || d == 6 || d == 7) ? std::string("0 0\n")
+                                                   : fmt::format("{} {}\n", d, d % 3 + 1);
+  write("u.txt", rows);
+  write("u.toml",
+        replaced(beam_scene("grid.ele"), "linear_modes = 3\nsize = 4\n", "file = \"u.txt\"\n"));
+  expect_ok("precompute u.toml -o m.json --quiet");
+  lists(stvkc("inputs u.toml").output, {"u.toml", "grid.ele", "grid.node", "u.txt"});
+  write("u.txt", replaced(rows, "5 3", "5 4"));
+  refused("u.toml", "basis file u.txt");
+  fs::remove(dir_ / "u.txt");
+  expect_error("static u.toml --reduced --model m.json",
+               {"m.json: precomputed with the basis file u.txt, which is gone; put it back or "
+                "re-run `stvkc precompute u.toml -o m.json`"});
 }
 
 // Work that cannot finish or cannot fit is refused before it starts, naming the limit and the
@@ -683,6 +744,31 @@ TEST_F(BadInput, NamesTheGeneratedCodeCannotTake) {
     expect_error("precompute s.toml -o m.json",
                  {"s.toml:1: name", "already used by the generated code"});
   }
+  // Macros of the standard headers, Eigen and the runtime, from the compiler's -dM -E at build
+  // time (generator/common/list_macro_names.py): each passed and then failed to compile.
+  for (const char* name :
+       {"LONG_MAX", "UINT_MAX", "ENOENT", "EINVAL", "CLOCKS_PER_SEC", "SEEK_SET", "INT64_MAX",
+        "PTRDIFF_MAX", "FP_NAN", "M_E", "EIGEN_PI", "STVK_PORTABLE_KERNELS"}) {
+    write("s.toml", replaced(beam_scene(), "name = \"beam\"", fmt::format("name = \"{}\"", name)));
+    expect_error("precompute s.toml -o m.json",
+                 {"s.toml:1: name",
+                  "is a macro of the standard C or C++ headers, Eigen or the "
+                  "stvk runtime"});
+  }
+  // Look-alikes are no macros.
+  for (const char* name : {"long_max", "M_E2", "Eigen_pi", "stvk_portable_kernels"}) {
+    write("s.toml", replaced(beam_scene(), "name = \"beam\"", fmt::format("name = \"{}\"", name)));
+    expect_ok("precompute s.toml -o m.json --quiet");
+  }
+  write_model();
+  expect_error("generate m.json -o out --name EINVAL",
+               {"--name 'EINVAL' is a macro of the standard C or C++ headers"});
+  expect_error("layout m.json -o l.bin --name M_E", {"--name 'M_E' is a macro"});
+  // A hand-edited model named after one is refused by the model reader.
+  Json h = header();
+  h["name"] = "SEEK_SET";
+  write_header(h);
+  expect_error("layout m.json -o l.bin", {"m.json: name 'SEEK_SET' is a macro"});
   write_model();
   expect_error("generate m.json -o out --name errno",
                {"--name 'errno' is already used by the generated code", "pass another name"});

@@ -302,7 +302,7 @@ TEST_F(Cli, UnknownCommandExitsWithTwo) {
   const RunResult r = stvkc("frobnicate " + quote(kCantilever));
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("stvkc: unknown command 'frobnicate'"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("modes, precompute, generate, layout, report, static, simulate"),
+  EXPECT_NE(r.err.find("modes, precompute, inputs, generate, layout, report, static, simulate"),
             std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("Run 'stvkc --help'"), std::string::npos) << r.err;
@@ -395,7 +395,8 @@ TEST_F(Cli, HelpListsTheCommands) {
     const RunResult r = stvkc(args);
     EXPECT_EQ(r.code, 0) << args << "\n" << r.err;
     EXPECT_NE(r.out.find("usage: stvkc [OPTIONS] COMMAND"), std::string::npos) << r.out;
-    for (const char* command : {"modes", "precompute", "generate", "report", "static", "simulate"})
+    for (const char* command :
+         {"modes", "precompute", "inputs", "generate", "report", "static", "simulate"})
       EXPECT_NE(r.out.find(fmt::format("\n  {} ", command)), std::string::npos)
           << args << ": " << command << "\n"
           << r.out;

@@ -96,11 +96,11 @@ TEST(ModelFile, RefusesTruncatedEditedAndForeignFiles) {
   expect_read_error(dir / "m.json", "does not match the SHA-256");
   spit(dir / "m.bin", payload);
 
-  std::string v3 = header;
-  v3.replace(v3.find("\"format_version\": 2"), 19, "\"format_version\": 3");
-  spit(dir / "m.json", v3);
+  std::string v4 = header;
+  v4.replace(v4.find("\"format_version\": 3"), 19, "\"format_version\": 4");
+  spit(dir / "m.json", v4);
   expect_read_error(dir / "m.json",
-                    "model format version 3, but this stvkc reads versions 1 and 2");
+                    "model format version 4, but this stvkc reads versions 1, 2 and 3");
   spit(dir / "m.json", header.substr(0, header.size() / 2));
   expect_read_error(dir / "m.json", "not a valid model header");
   spit(dir / "m.json", "{\"format\": \"something-else\"}");

@@ -35,7 +35,11 @@ Basis build_basis(const Problem& p, const BasisOptions& options) {
   Basis b;
   if (spec.file) {
     const std::string name = spec.file->filename().string();
-    b.U = read_basis_file(*spec.file, name, fem.dofs());
+    {
+      const InputsRecording reading;
+      b.U = read_basis_file(*spec.file, name, fem.dofs());
+      b.inputs = reading.files();
+    }
     b.info.kind = "file";
     b.info.size = static_cast<int>(b.U.cols());
     if (spec.orthonormalize) {

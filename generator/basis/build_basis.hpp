@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 
 #include "basis/basis_info.hpp"
+#include "common/inputs_read.hpp"
 #include "fem/problem.hpp"
 
 namespace stvkc {
@@ -12,6 +13,7 @@ struct Basis {
   Eigen::MatrixXd U;          // free DOFs × r
   bool mass_identity = true;  // Uᵀ M U = I
   BasisInfo info;
+  std::vector<InputRecord> inputs;  // the basis file, as read, when the scene names one
 };
 
 struct BasisOptions {

@@ -3,8 +3,12 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "cli/commands.hpp"
+#include "common/atomic_file.hpp"
+#include "common/inputs_read.hpp"
 #include "common/peak_memory.hpp"
 #include "fem/problem.hpp"
 #include "model/model_file.hpp"
@@ -31,15 +35,34 @@ fs::path model_header(const std::string& out) {
   return header;
 }
 
+// A Make rule `out: inputs...`: spaces, '#' and '$' escaped as Make and Ninja read them.
+std::string depfile_text(const fs::path& out, const std::vector<fs::path>& inputs) {
+  const auto escaped = [](const fs::path& f) {
+    std::string s;
+    for (const char c : fs::absolute(f).lexically_normal().generic_string()) {
+      if (c == ' ' || c == '#') s += '\\';
+      if (c == '$') s += '$';
+      s += c;
+    }
+    return s;
+  };
+  std::string text = escaped(out) + ":";
+  for (const fs::path& f : inputs) text += " \\\n  " + escaped(f);
+  return text + "\n";
+}
+
 }  // namespace
 
 int cmd_precompute(const PrecomputeArgs& a) {
   const fs::path input = a.input;
   const fs::path out = model_header(a.out);
   ReducedModel m;
+  std::vector<fs::path> inputs;  // for --depfile
   if (input.extension() == ".json") {
     if (!a.size) throw UsageError("cutting a saved model needs --size r");
     m = truncate(read_model(input), a.size);
+    fs::path bin = input;
+    inputs = {input, bin.replace_extension(".bin")};
     fmt::print(stderr, "precompute: cut {} to r = {}\n", input.string(), a.size);
   } else {
     Scene scene = read_scene(input);
@@ -54,10 +77,13 @@ int cmd_precompute(const PrecomputeArgs& a) {
     o.threads = a.threads;
     PrecomputeTimings t;
     m = precompute(p, o, &t);
+    for (const InputRecord& f : m.provenance.inputs)
+      inputs.push_back(p.scene.file.parent_path() / f.path);
     fmt::print(stderr, "precompute: r = {} ({} basis), basis {:.3f} s, coefficients {:.3f} s\n",
                m.r, m.basis.kind, t.basis_seconds, t.coefficient_seconds);
   }
   write_model(m, out);
+  if (!a.depfile.empty()) write_file_atomically(a.depfile, depfile_text(out, inputs), "depfile");
   fs::path bin = out;
   bin.replace_extension(".bin");
   fmt::print(stderr, "precompute: wrote {} and {} ({:.2f} MB); peak memory {:.0f} MB\n",

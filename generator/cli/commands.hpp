@@ -32,11 +32,16 @@ struct ModesArgs {
   int n = 10;
 };
 
+struct InputsArgs {
+  std::string scene;
+};
+
 struct PrecomputeArgs {
   std::string input, out;
   int size = 0;     // 0: the scene's basis.size
   int threads = 0;  // 0: all cores
   bool quiet = false;
+  std::string depfile;  // empty: none
 };
 
 struct GenerateArgs {
@@ -49,6 +54,7 @@ struct LayoutArgs {
   std::string model, out;
   std::string scalar = "double";
   std::string c4_layout;  // empty: no tables, only the surface
+  std::string name;       // the renderer's --name, checked here as a model's name is
 };
 
 struct ReportArgs {
@@ -78,6 +84,7 @@ struct SimulateArgs {
 
 int cmd_modes(const ModesArgs& args);
 int cmd_precompute(const PrecomputeArgs& args);
+int cmd_inputs(const InputsArgs& args);
 int cmd_generate(const GenerateArgs& args);
 int cmd_layout(const LayoutArgs& args);
 int cmd_report(const ReportArgs& args);

@@ -122,6 +122,21 @@ Command add_precompute(CLI::App& parent) {
       ->type_name("N")
       ->check(whole_number(0));
   c.app->add_flag("--quiet", a->quiet, "no progress on stderr");
+  c.app
+      ->add_option("--depfile", a->depfile,
+                   "also write a Make-style list of every file the model was built from (for a "
+                   "build system: CMake's DEPFILE, Ninja's depfile)")
+      ->type_name("FILE");
+  return c;
+}
+
+Command add_inputs(CLI::App& parent) {
+  auto a = std::make_shared<InputsArgs>();
+  Command c = command(parent, "inputs",
+                      "every file a model of the scene is built from, one path a line (for build "
+                      "systems)",
+                      a, cmd_inputs);
+  add_scene(*c.app, a->scene);
   return c;
 }
 
@@ -165,6 +180,8 @@ Command add_layout(CLI::App& parent) {
   c.app->add_option("--c4-layout", a->c4_layout, "the C4 layout (default: no tables)")
       ->type_name("LAYOUT")
       ->check(CLI::IsMember(c4_layout_names(false)));
+  c.app->add_option("--name", a->name, "the name the code is generated under, to be checked")
+      ->type_name("NAME");
   return c;
 }
 
@@ -298,9 +315,9 @@ int main(int argc, char** argv) {
                        "print the version and exit");
   app.require_subcommand(1);
 
-  const std::vector<Command> commands = {add_modes(app),   add_precompute(app), add_generate(app),
-                                         add_layout(app),  add_report(app),     add_static(app),
-                                         add_simulate(app)};
+  const std::vector<Command> commands = {add_modes(app),    add_precompute(app), add_inputs(app),
+                                         add_generate(app), add_layout(app),     add_report(app),
+                                         add_static(app),   add_simulate(app)};
 
   for (const Command& c : commands) c.app->group("Commands");
   // Set after the commands, which would inherit it: their help ends with their options.

@@ -116,6 +116,7 @@ std::string read_input_file(const InputFile& in) {
     got += static_cast<size_t>(n);
   }
   text.resize(got);
+  if (in.shapes_model && recording_inputs()) record_input(st, in.path, in.what, text);
   if (in.text && text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3);
   return text;
 }

@@ -21,6 +21,9 @@ struct InputFile {
   // A text file: a leading UTF-8 byte-order mark (editors on Windows write one) is dropped, as
   // the JSON readers do, instead of becoming an invisible first character of the first token.
   bool text = false;
+  // Whether the file shapes a model (a scene, mesh, .bou, include, basis file): then an
+  // InputsRecording records it with its digest. A model file itself does not.
+  bool shapes_model = true;
 };
 
 // Default limits; STVKC_MAX_INPUT_BYTES, when set, replaces every one of them (both languages).

@@ -3,6 +3,7 @@
 #include <Eigen/SparseCholesky>
 
 #include "common/error.hpp"
+#include "common/inputs_read.hpp"
 #include "fem/element_materials.hpp"
 #include "mesh/mesh_check.hpp"
 #include "mesh/mesh_io.hpp"
@@ -12,6 +13,7 @@
 namespace stvkc {
 
 Problem make_problem(Scene scene) {
+  const InputsRecording reading;  // the mesh and every file the constraints name
   Mesh mesh = read_mesh(scene.mesh_file, scene.mesh_file.filename().string());
   check_mesh(mesh);
   check_scene_dimension(scene, mesh);
@@ -55,6 +57,7 @@ Problem make_problem(Scene scene) {
   }
   p.loads = assemble_loads(*p.fem, scene);
   p.scene = std::move(scene);
+  p.inputs = reading.files();
   return p;
 }
 

@@ -4,6 +4,7 @@
 #include <memory>
 #include <vector>
 
+#include "common/inputs_read.hpp"
 #include "fem/loads.hpp"
 #include "fem/rest_factor.hpp"
 #include "fem/stvk_fem.hpp"
@@ -17,6 +18,7 @@ struct Problem {
   std::unique_ptr<Fem> fem;
   std::vector<NodalLoad> loads;
   std::shared_ptr<const SparseLdlt> K0_ldlt;  // factorized by make_problem; shared, not copied
+  std::vector<InputRecord> inputs;  // the files make_problem read (mesh, .bou, ...), as read
   const Mesh& mesh() const { return fem->mesh(); }
 };
 

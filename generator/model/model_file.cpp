@@ -149,11 +149,15 @@ void write_model(const ReducedModel& m, const std::filesystem::path& header) {
   j["mesh"] = {{"num_vertices", m.rest_positions.cols()},
                {"num_elements", m.elements.cols()},
                {"num_fixed_dofs", m.fixed_dofs.size()}};
+  Json inputs = Json::array();
+  for (const InputRecord& f : m.provenance.inputs)
+    inputs.push_back({{"file", f.path.generic_string()}, {"what", f.what}, {"sha256", f.sha256}});
   j["provenance"] = {{"tool", "stvkc"},
                      {"tool_version", m.provenance.tool_version},
                      {"scene_sha256", m.provenance.scene_sha256},
                      {"mesh_sha256", m.provenance.mesh_sha256},
-                     {"mesh_file", m.provenance.mesh_file}};
+                     {"mesh_file", m.provenance.mesh_file},
+                     {"inputs", inputs}};
   j["payload"] = {{"file", payload.filename().string()},
                   {"bytes", w.bytes().size()},
                   {"sha256", sha256_hex(w.bytes())},
@@ -190,6 +194,7 @@ class ModelReader {
     in.what = "model file";
     in.fix = "run stvkc precompute SCENE -o NAME.json first";
     in.limit = kMaxModelHeaderBytes;
+    in.shapes_model = false;  // a cut model keeps the provenance of the one it was cut from
     const std::string text = read_input_file(in);
     try {
       // A container that starts at parser depth d nests d + 1 deep (the root object is 1).
@@ -212,13 +217,16 @@ class ModelReader {
     if (!j_.is_object() || !j_.contains("format") ||
         j_["format"] != std::string(schema::kModelFormat))
       fail("{}: not an stvkc model file (no \"format\": \"{}\")", file_, schema::kModelFormat);
-    const int version = get<int>(j_, "format_version");
+    version_ = get<int>(j_, "format_version");
+    const int version = version_;
     const auto& versions = schema::kModelVersionsRead;
     if (std::find(versions.begin(), versions.end(), version) == versions.end())
       fail(
           "{}: model format version {}, but this stvkc reads versions {}; re-run stvkc "
           "precompute with this version",
-          file_, version, fmt::join(versions, " and "));
+          file_, version,
+          fmt::format("{} and {}", fmt::join(versions.begin(), versions.end() - 1, ", "),
+                      versions.back()));
     if (version < schema::header_sha256.since)
       fmt::print(stderr,
                  "stvkc: warning: {}: model format version {} has no header digest, so edits to "
@@ -250,6 +258,7 @@ class ModelReader {
   }
 
   const Json& root() const { return j_; }
+  int version() const { return version_; }
 
   template <typename T>
   T get(const Json& obj, const char* key) const {
@@ -355,6 +364,7 @@ class ModelReader {
     in.what = "model payload";
     in.fix = fmt::format("keep it beside {} (payload.file names it)", file_);
     in.limit = kMaxModelPayloadBytes;
+    in.shapes_model = false;
     // Before reading: a payload far larger than the header says is refused without loading it.
     std::error_code ec;
     if (const auto size = std::filesystem::file_size(bin, ec);
@@ -489,6 +499,7 @@ class ModelReader {
 
   std::string file_;
   Json j_;
+  int version_ = 0;
   std::string bytes_;
   const Json* arrays_ = nullptr;
   std::map<std::string, Layout> layout_;
@@ -575,6 +586,12 @@ ReducedModel read_model(const std::filesystem::path& header) {
   m.provenance.scene_sha256 = rd.read(prov, schema::provenance_scene_sha256);
   m.provenance.mesh_sha256 = rd.read(prov, schema::provenance_mesh_sha256);
   m.provenance.mesh_file = rd.read(prov, schema::provenance_mesh_file);
+  // Required from version 3, checked wherever present.
+  if (rd.version() >= schema::provenance_inputs_file.since || prov.contains("inputs"))
+    for (const Json& f : rd.array(prov, "inputs"))
+      m.provenance.inputs.push_back({rd.read(f, schema::provenance_inputs_file),
+                                     rd.read(f, schema::provenance_inputs_what),
+                                     rd.read(f, schema::provenance_inputs_sha256)});
 
   rd.read_payload(header);
   m.K0 = rd.f64("K0", r, r);

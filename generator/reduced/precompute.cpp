@@ -26,6 +26,21 @@ std::string relative_scene_path(const std::filesystem::path& scene) {
   return scene.filename().generic_string();
 }
 
+// Every file that shaped the model, relative to the scene's folder as mesh_file is (a model
+// moves with its scene): the scene, then what make_problem and the basis read, in that order.
+std::vector<InputRecord> model_inputs(const Problem& p, const Basis& basis,
+                                      const std::string& scene_sha256) {
+  namespace fs = std::filesystem;
+  std::vector<InputRecord> all;
+  std::error_code ec;
+  const fs::path scene = fs::absolute(p.scene.file, ec).lexically_normal();
+  if (!scene_sha256.empty()) all.push_back({scene, "scene file", scene_sha256});
+  merge_inputs(all, p.inputs);
+  merge_inputs(all, basis.inputs);
+  for (InputRecord& f : all) f.path = f.path.lexically_relative(scene.parent_path());
+  return all;
+}
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -79,6 +94,7 @@ ReducedModel reduce(const Problem& p, const Basis& basis, const PrecomputeOption
       p.scene.mesh_file.lexically_relative(p.scene.file.parent_path()).generic_string();
   m.provenance.mesh_sha256 = mesh_sha256(p.scene.mesh_file);
   m.provenance.tool_version = STVKC_VERSION;
+  m.provenance.inputs = model_inputs(p, basis, m.provenance.scene_sha256);
   return m;
 }
 

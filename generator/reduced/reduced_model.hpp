@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "basis/basis_info.hpp"
+#include "common/inputs_read.hpp"
 #include "scene/scene.hpp"
 
 namespace stvkc {
@@ -23,6 +24,9 @@ struct Provenance {
   std::string mesh_file;  // relative to the scene
   std::string mesh_sha256;
   std::string tool_version;
+  // Every file that shaped the model (the scene, mesh, .bou, .veg includes, .ele, basis file),
+  // relative to the scene's folder, with its SHA-256 as read; empty in a model of format < 3.
+  std::vector<InputRecord> inputs;
 };
 
 struct ReducedModel {

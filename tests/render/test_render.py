@@ -125,8 +125,8 @@ class ModelFileChecks(Fixture):
 
     def test_other_format_version(self):
         p = self.make()
-        self.edit_header(p, lambda h: h.update(format_version=3))
-        self.assertRefused(p, "format_version 3", "reads format_version 1 and 2")
+        self.edit_header(p, lambda h: h.update(format_version=4))
+        self.assertRefused(p, "format_version 4", "reads format_version 1, 2 and 3")
 
     def test_edited_payload(self):
         p = self.make()
@@ -427,7 +427,46 @@ class Rendering(Fixture):
         self.assertEqual(lines["name"], "cantilever")
         self.assertEqual(lines["form"], "table")  # basis.size = 20 > 8
         self.assertEqual(lines["outputs"], "cantilever.hpp;cantilever_model.hpp;cantilever.cpp")
-        self.assertTrue(lines["depends"].endswith("beam.msh"))
+        folder = os.path.join(ROOT, "examples", "cantilever")
+        self.assertEqual(lines["depends"].split(";"), [os.path.join(folder, "scene.toml"),
+                                                       os.path.join(folder, "beam.msh")])
+
+    def plan_depends(self, scene):
+        out = io.StringIO()
+        with redirect_stdout(out):
+            self.assertEqual(cli.main(["--plan", scene, "--form", "table"]), 0)
+        lines = dict(line.split("=", 1) for line in out.getvalue().splitlines())
+        return lines["depends"].split(";")
+
+    def test_plan_lists_every_input(self):
+        # The C++ readers' list (`stvkc inputs`, with STVKC set as ctest does): a .veg *INCLUDE,
+        # a .bou, the .ele beside a .node and a basis file, none of which the scene's [mesh]
+        # names directly; `--plan` used to list the mesh alone.
+        def put(name, text):
+            with open(os.path.join(self.tmp, name), "w", encoding="utf-8") as f:
+                f.write(text)
+            return os.path.join(self.tmp, name)
+
+        bar = os.path.join(ROOT, "examples", "two_material_bar")
+        shutil.copy(os.path.join(bar, "bar.veg"), os.path.join(self.tmp, "part.veg"))
+        shutil.copy(os.path.join(bar, "bar.bou"), os.path.join(self.tmp, "clamp.bou"))
+        put("main.veg", "*INCLUDE part.veg\n")
+        scene = put("v.toml", 'name = "bar"\n[mesh]\nfile = "main.veg"\n[[constraints]]\n'
+                              'file = "clamp.bou"\n[basis]\nlinear_modes = 3\nsize = 4\n')
+        self.assertEqual(self.plan_depends(scene), [
+            os.path.join(self.tmp, f) for f in ("v.toml", "main.veg", "part.veg", "clamp.bou")])
+        # Triangle's .node and .ele (2 x 1 squares, 6 vertices), clamped at x = 0, and a basis
+        # file of 12 rows (rows 0, 1, 6, 7 are the clamped vertices).
+        put("g.node", "6 2 0 0\n" + "".join(f"{k + 1} {k % 3} {k // 3}\n" for k in range(6)))
+        put("g.ele", "4 3 0\n1 1 2 5\n2 1 5 4\n3 2 3 6\n4 2 6 5\n")
+        put("u.txt", "".join("0 0\n" if d in (0, 1, 6, 7) else f"{d} {d % 3 + 1}\n"
+                             for d in range(12)))
+        scene = put("g.toml", 'name = "g"\n[mesh]\nfile = "g.node"\n[material]\n'
+                              'youngs_modulus = 1e6\npoisson_ratio = 0.3\ndensity = 1000.0\n'
+                              '[[constraints]]\nbox = { x_max = 0.0 }\n[basis]\n'
+                              'file = "u.txt"\n')
+        self.assertEqual(self.plan_depends(scene), [
+            os.path.join(self.tmp, f) for f in ("g.toml", "g.node", "g.ele", "u.txt")])
 
 
 class Package(unittest.TestCase):
@@ -442,6 +481,22 @@ class Package(unittest.TestCase):
                                cwd=tempfile.gettempdir())
             self.assertEqual(p.returncode, 0, p.stderr)
             self.assertIn("usage: stvkc_render", p.stdout)
+
+    def test_macro_names_are_checked_by_the_cxx_side(self):
+        # The compiler's macro list is a build product the C++ side includes; every render runs
+        # `stvkc layout`, which refuses a --name (or a model's name) that is one.
+        tmp = tempfile.mkdtemp(prefix="stvkc_render_test_")
+        self.addCleanup(shutil.rmtree, tmp, True)
+        path = os.path.join(tmp, "m.json")
+        make_synthetic_model.main(["-o", path, "--r", "2"])
+        err = io.StringIO()
+        with redirect_stderr(err):
+            rc = cli.main([path, "-o", os.path.join(tmp, "out"), "--form", "unrolled", "--name",
+                           "CLOCKS_PER_SEC"])
+        self.assertEqual(rc, 1)
+        self.assertIn("--name 'CLOCKS_PER_SEC' is a macro of the standard C or C++ headers",
+                      err.getvalue())
+        self.assertFalse(os.path.exists(os.path.join(tmp, "out")))
 
     def test_shared_data_files(self):
         # The keyword list and the scene defaults come from the files the C++ side compiles.

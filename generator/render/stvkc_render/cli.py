@@ -13,6 +13,7 @@ import argparse
 import fcntl
 import json
 import os
+import subprocess
 import sys
 import tempfile
 import tomllib
@@ -100,10 +101,28 @@ def write_outputs(files, out_dir, name):
                 pass
 
 
-def plan(path, form_requested, size=None):
+def scene_inputs(path, stvkc):
+    """Every file a model of scene `path` is built from (absolute), as `stvkc inputs` lists them:
+    the C++ readers note what they read, so this side keeps no rule of which files a scene, a
+    mesh or a constraint names (docs/model_format.md, "Inputs")."""
+    try:
+        done = subprocess.run([stvkc, "inputs", path], capture_output=True, text=True)
+    except OSError as e:
+        raise model_file.ModelFileError(f"{stvkc}: cannot run it ({e.strerror}); pass --stvkc "
+                                        f"PATH or set STVKC to the stvkc binary") from None
+    if done.returncode != 0:
+        message = done.stderr.strip() or f"exit code {done.returncode}"
+        raise model_file.ModelFileError(f"`stvkc inputs` failed: {message}")
+    return [line for line in done.stdout.splitlines() if line]
+
+
+def plan(path, form_requested, size=None, stvkc=None):
     """What a build system needs to know before the precompute: the model's name, the files the
     input depends on, the form and the output files. `path` is a scene (.toml; only the keys
-    needed here are read, the precompute checks the whole scene) or a model header (.json)."""
+    needed here are read, the precompute checks the whole scene) or a model header (.json).
+    A scene's files are listed by `stvkc inputs` when an stvkc is given (`stvkc`, $STVKC, or
+    the installed one); without one only the scene is, and a build system learns the rest from
+    `stvkc precompute --depfile` (stvk_add_model does)."""
     if path.endswith(".json"):
         return _plan_model(path, form_requested, size)
     try:
@@ -115,7 +134,6 @@ def plan(path, form_requested, size=None):
         raise model_file.ModelFileError(f"{path}: not UTF-8 at byte {e.start}") from None
     except tomllib.TOMLDecodeError as e:
         raise model_file.ModelFileError(f"{path}: not valid TOML ({e})") from None
-    folder = os.path.dirname(os.path.abspath(path))
 
     def get(table, key, default, types):
         value = scene.get(table, {}).get(key, default) if table else scene.get(key, default)
@@ -128,11 +146,12 @@ def plan(path, form_requested, size=None):
     name = get(None, "name", None, (str,))
     if not model_file.is_identifier(name):
         raise model_file.ModelFileError(f"{path}: name '{name}' is not a C++ identifier")
-    mesh = os.path.normpath(os.path.join(folder, get("mesh", "file", None, (str,))))
-    deps = [mesh]
+    try:
+        exe = laid_out.find_stvkc(stvkc, search_path=False)
+    except laid_out.LayoutError:
+        exe = None
+    deps = scene_inputs(path, exe) if exe else [os.path.abspath(path)]
     basis_file = scene.get("basis", {}).get("file")
-    if isinstance(basis_file, str):
-        deps.append(os.path.normpath(os.path.join(folder, basis_file)))
     embed = get("codegen", "embed_mesh", SCENE_DEFAULTS["codegen.embed_mesh"], (bool,))
     requested = form_requested or get("codegen", "form", SCENE_DEFAULTS["codegen.form"],
                                       (str,))
@@ -234,7 +253,7 @@ def _main(argv, program):
         if args.plan:
             if args.model or args.output:
                 ap.error("--plan takes a scene and no model or -o")
-            p = plan(args.plan, args.form, args.size)
+            p = plan(args.plan, args.form, args.size, args.stvkc)
             if args.name:
                 p["outputs"] = [args.name + o[len(p["name"]):] for o in p["outputs"]]
                 p["name"] = args.name

@@ -19,9 +19,9 @@ class LayoutError(Exception):
     """`stvkc layout` could not be found or run, or wrote a file this reader does not take."""
 
 
-def find_stvkc(given=None):
+def find_stvkc(given=None, search_path=True):
     """The stvkc binary: `given` (--stvkc), else $STVKC, else the installed bin/stvkc beside
-    share/stvkc/render, else `stvkc` on PATH."""
+    share/stvkc/render, else (with search_path) `stvkc` on PATH."""
     if given:
         return given
     if os.environ.get("STVKC"):
@@ -30,7 +30,7 @@ def find_stvkc(given=None):
     installed = os.path.normpath(os.path.join(here, "..", "..", "..", "..", "bin", "stvkc"))
     if os.path.isfile(installed) and os.access(installed, os.X_OK):
         return installed
-    on_path = shutil.which("stvkc")
+    on_path = shutil.which("stvkc") if search_path else None
     if on_path:
         return on_path
     raise LayoutError("the tables are laid out by `stvkc layout`, and no stvkc was found; pass "
@@ -53,7 +53,7 @@ class Table:
         return out
 
 
-def run(model_path, scalar, c4_layout, stvkc=None):
+def run(model_path, scalar, c4_layout, stvkc=None, name=None):
     """{"block", "c4_layout", "tables": {name: Table}, "surface": [ints]} for one model."""
     exe = find_stvkc(stvkc)
     with tempfile.TemporaryDirectory(prefix="stvkc_layout_") as tmp:
@@ -61,6 +61,8 @@ def run(model_path, scalar, c4_layout, stvkc=None):
         cmd = [exe, "layout", model_path, "-o", out, "--scalar", scalar]
         if c4_layout:
             cmd += ["--c4-layout", c4_layout]
+        if name:
+            cmd += ["--name", name]
         try:
             done = subprocess.run(cmd, capture_output=True, text=True)
         except OSError as e:

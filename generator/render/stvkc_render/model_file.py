@@ -318,7 +318,8 @@ def load(path):
     version = h.get("format_version")
     if type(version) is not int or version not in VERSIONS_READ:
         _fail(path, f"format_version {json.dumps(version)} is not supported: this renderer reads "
-                    f"format_version {' and '.join(map(str, VERSIONS_READ))}; regenerate the "
+                    f"format_version {', '.join(map(str, VERSIONS_READ[:-1]))} and "
+                    f"{VERSIONS_READ[-1]}; regenerate the "
                     f"model with the matching `stvkc precompute` or use the matching renderer")
     warnings = []
     if version < schema.get("header_sha256", "model").since:
@@ -372,6 +373,11 @@ def load(path):
     provenance = _setting(path, h, "provenance")
     for key in ("tool", "tool_version", "scene_sha256", "mesh_sha256", "mesh_file"):
         _setting(path, provenance, key, "provenance.")
+    # Required from version 3, checked wherever present.
+    if version >= schema.get("provenance.inputs", "model").since or "inputs" in provenance:
+        for k, f in enumerate(_setting(path, provenance, "inputs", "provenance.")):
+            for key in ("file", "what", "sha256"):
+                _setting(path, f, key, f"provenance.inputs[{k}].")
 
     arrays = _read_payload(path, h)
     P = r * (r + 1) // 2
