@@ -19,8 +19,8 @@
 # layout (default auto: the renderer's choice by r and scalar); the others are for benchmarks that
 # compare them.
 #
-# FORM, SCALAR and C4_LAYOUT take the renderer's choices (the schema's codegen.form and
-# codegen.scalar, schema/settings.toml; forms.C4_LAYOUTS): the configure-time plan checks them,
+# FORM, SCALAR and C4_LAYOUT take the renderer's choices (the schema's codegen.form,
+# codegen.scalar and codegen.c4_layout, schema/settings.toml): the configure-time plan checks them,
 # so a typo fails here, with the allowed values, and no list is kept in this file.
 #
 # STVKC_KERNEL_OPTIONS, when set, are compile options for the emitted .cpp alone, where the table

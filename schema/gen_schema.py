@@ -104,7 +104,15 @@ def runtime_header():
     runtime = schema.in_place("runtime")
     lines = [PREAMBLE, "#pragma once",
              "// The defaults of stvk::Settings (settings.hpp) and the names of its choices: those",
-             "// of the scene and the model file (docs/schema.md).", "namespace stvk {", ""]
+             "// of the scene and the model file (docs/schema.md); the enums of other choices.",
+             "#include <array>", "#include <string_view>", "", "namespace stvk {", ""]
+    for s in unique_settings():
+        if s.enum:
+            names = s.enumerated
+            lines += [f"// {s.key}" + (f", but for {s.chooser}" if s.chooser else ""),
+                      f"enum class {s.enum} {{ {', '.join(names)} }};",
+                      f"inline constexpr std::array<std::string_view, {len(names)}> "
+                      f"k{s.enum}Names = {{{', '.join(map(quoted, names))}}};", ""]
     for s in runtime:
         if s.type == "choice":
             lines += [f"// {s.key}", f"enum class {camel(s.member)} {{ {', '.join(s.values)} }};",

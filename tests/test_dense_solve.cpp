@@ -12,13 +12,18 @@
 
 namespace {
 
-// B Bᵀ + shift I: its eigenvalues lie in [shift, |B|_F² + shift], which bounds its condition.
+// B Bᵀ + shift I: its eigenvalues lie in [shift, |B|_F² + shift], which bounds its condition. Built
+// at dynamic size: fixed-size products of every r made this file minutes to compile.
+Eigen::MatrixXd spd_dynamic(int r, unsigned seed, double shift, double* cond) {
+  std::srand(seed);  // Eigen's Random draws from std::rand
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Random(r, r);
+  if (cond) *cond = (B.squaredNorm() + shift) / shift;
+  return B * B.transpose() + shift * Eigen::MatrixXd::Identity(r, r);
+}
+
 template <int R>
 Eigen::Matrix<double, R, R> spd_matrix(unsigned seed, double shift, double* cond = nullptr) {
-  std::srand(seed);  // Eigen's Random draws from std::rand
-  const Eigen::Matrix<double, R, R> B = Eigen::Matrix<double, R, R>::Random();
-  if (cond) *cond = (B.squaredNorm() + shift) / shift;
-  return B * B.transpose() + shift * Eigen::Matrix<double, R, R>::Identity();
+  return spd_dynamic(R, seed, shift, cond);
 }
 
 template <int R>

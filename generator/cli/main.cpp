@@ -49,12 +49,10 @@ CLI::Validator whole_number(int min) {
       "");
 }
 
-// stvk/table_layout.hpp's C4 layouts, after `auto` where the renderer may choose one by r.
-std::vector<std::string> c4_layout_names(bool with_auto) {
-  std::vector<std::string> names;
-  if (with_auto) names.emplace_back("auto");
-  for (std::string_view n : stvk::kC4LayoutNames) names.emplace_back(n);
-  return names;
+// The C4 layouts themselves (stvk::kC4LayoutNames), without codegen.c4_layout's chooser `auto`.
+CLI::IsMember one_of_c4_layouts() {
+  return CLI::IsMember(std::vector<std::string>(stvk::kC4LayoutNames.begin(),
+                                                stvk::kC4LayoutNames.end()));
 }
 
 std::vector<std::string> report_basis_names() {
@@ -163,7 +161,7 @@ Command add_generate(CLI::App& parent) {
       ->type_name("NAME");
   c.app->add_option("--c4-layout", a->c4_layout, "the table form's C4 layout (default: by r)")
       ->type_name("LAYOUT")
-      ->check(CLI::IsMember(c4_layout_names(true)));
+      ->check(one_of(schema::codegen_c4_layout));
   return c;
 }
 
@@ -176,10 +174,10 @@ Command add_layout(CLI::App& parent) {
   c.app->add_option("-o", a->out, "the layout file to write")->type_name("FILE")->required();
   c.app->add_option("--scalar", a->scalar, "the generated code's scalar type")
       ->type_name("SCALAR")
-      ->check(CLI::IsMember({"double", "float"}));
+      ->check(one_of(schema::codegen_scalar));
   c.app->add_option("--c4-layout", a->c4_layout, "the C4 layout (default: no tables)")
       ->type_name("LAYOUT")
-      ->check(CLI::IsMember(c4_layout_names(false)));
+      ->check(one_of_c4_layouts());
   c.app->add_option("--name", a->name, "the name the code is generated under, to be checked")
       ->type_name("NAME");
   return c;

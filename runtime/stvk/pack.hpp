@@ -23,8 +23,13 @@
 
 // The kernels' small helpers must inline into their loops, so that the Packs they take stay in
 // registers: g++ 12 kept some out of line at -O3 and passed the sums through memory (4× slower,
-// measured on the symmetric C4 pass).
-#if defined(__GNUC__) || defined(__clang__)
+// measured on the symmetric C4 pass). Under AddressSanitizer the forced inlining buys no speed
+// worth having and makes each kernel one huge instrumented function (test_table_kernel.cpp took
+// g++ 12 over 12 minutes under ASan); inlining changes no memory access the sanitizer checks.
+#if defined(__SANITIZE_ADDRESS__)
+#define STVK_INLINE inline
+#define STVK_INLINE_LAMBDA
+#elif defined(__GNUC__) || defined(__clang__)
 #define STVK_INLINE __attribute__((always_inline)) inline
 #define STVK_INLINE_LAMBDA __attribute__((always_inline))
 #else

@@ -2,8 +2,15 @@
 
 #pragma once
 // The defaults of stvk::Settings (settings.hpp) and the names of its choices: those
-// of the scene and the model file (docs/schema.md).
+// of the scene and the model file (docs/schema.md); the enums of other choices.
+#include <array>
+#include <string_view>
+
 namespace stvk {
+
+// codegen.c4_layout, but for auto
+enum class C4Layout { full, packed_triangle, symmetric };
+inline constexpr std::array<std::string_view, 3> kC4LayoutNames = {"full", "packed_triangle", "symmetric"};
 
 // integrator.on_failure
 enum class OnFailure { keep, retry, substep };

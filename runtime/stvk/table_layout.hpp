@@ -3,6 +3,8 @@
 #include <cstddef>
 #include <string_view>
 #include <type_traits>
+
+#include "stvk/settings_schema.hpp"
 // The memory layout of a table-form model's coefficients, defined here once: stvk::TableKernel
 // reads the tables in it, and the precompiler lays them out with it (generator/model/
 // laid_out_tables.cpp, `stvkc layout`), so the renderer only formats numbers placed here.
@@ -22,13 +24,10 @@
 // for_each_c4_row / for_each_c3t_row, so tables written in another order do not compile.
 namespace stvk {
 
-// Which of the three C4 layouts a table-form model carries; the renderer picks it by r
+// Which of the C4 layouts a table-form model carries: stvk::C4Layout and kC4LayoutNames, from
+// the schema's codegen.c4_layout (settings_schema.hpp). The renderer picks one by r
 // (forms.DENSE_C4_MAX_R and forms.SYMMETRIC_C4_MIN_R, set by bench/bench_runtime: the full table
 // while it fits in L1, the distinct entries where they are faster than the packed triangle).
-enum class C4Layout { full, packed_triangle, symmetric };
-
-inline constexpr std::array<std::string_view, 3> kC4LayoutNames = {"full", "packed_triangle",
-                                                                   "symmetric"};
 constexpr std::string_view c4_layout_name(C4Layout layout) {
   return kC4LayoutNames[static_cast<std::size_t>(layout)];
 }

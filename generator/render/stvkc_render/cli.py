@@ -37,7 +37,7 @@ FORMS = schema.get("codegen.form", "model").values
 SCALARS = schema.get("codegen.scalar", "model").values
 
 
-def render(model, form=None, scalar=None, name=None, templates_dir=None, c4_layout="auto",
+def render(model, form=None, scalar=None, name=None, templates_dir=None, c4_layout=None,
            stvkc=None):
     """{file name: text} for one model; form and scalar default to the model's; stvkc lays out
     its tables (laid_out.find_stvkc)."""
@@ -230,7 +230,7 @@ def _main(argv, program):
                     help="default: the model's codegen.form")
     ap.add_argument("--scalar", choices=SCALARS,
                     help="default: the model's codegen.scalar")
-    ap.add_argument("--c4-layout", choices=forms.C4_LAYOUTS, default="auto",
+    ap.add_argument("--c4-layout", choices=forms.C4_LAYOUT.values, default=forms.C4_LAYOUT.default,
                     help="the table form's C4 layout (default auto: by r and scalar, where each is "
                          "measured fastest; the others are for comparing them)")
     ap.add_argument("--stvkc", help="the stvkc binary that lays out the tables (`stvkc layout`; "

@@ -37,13 +37,14 @@ def scene_label(scene):
     return scene
 
 
-def build(model, form_requested, scalar, name, c4_layout="auto", stvkc=None):
+def build(model, form_requested, scalar, name, c4_layout=None, stvkc=None):
     """stvkc: the binary that lays out the tables and the surface (laid_out.find_stvkc)."""
     form, form_reason = forms.choose_form(form_requested, model.r)
     # The C++ side lays out what has a layout: the tables, and a 3D mesh's boundary surface. It
     # runs for every model, tables or not: its reader checks the name (and `name`) against the
     # compiler's macro list, which only the C++ build has (generator/common/cxx_name.hpp).
-    layout = forms.choose_c4_layout(c4_layout, model.r, scalar) if form == "table" else None
+    layout = (forms.choose_c4_layout(c4_layout or forms.C4_LAYOUT.default, model.r, scalar)
+              if form == "table" else None)
     laid = laid_out.run(model.path, scalar, layout, stvkc, name)
     lit = lambda x: literals.literal(x, scalar)
     explicit = model.beta == 0.0

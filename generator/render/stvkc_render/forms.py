@@ -18,7 +18,7 @@ Both forms evaluate, over the P = r (r + 1) / 2 pairs p(i, j) = j (j + 1) / 2 + 
 and from them f = (K0 + 3 M3 + 4 M4) q, K = K0 + 6 M3 + 12 M4, W = sum_p z_p (K0_p / 2 + m3_p +
 m4_p), mirroring the upper triangle.
 """
-from . import literals
+from . import literals, schema
 
 # The largest r the unrolled form wins at: set by bench/bench_runtime (beam_r<r>_<form>_f64/step,
 # both forms of r = 3..8); below it the two forms are within noise of each other
@@ -38,7 +38,8 @@ DENSE_C4_MAX_R = 11
 # in float), slower below. The smallest r where they are, per scalar, set by bench/bench_runtime's
 # fused call on both layouts (docs/performance.md).
 SYMMETRIC_C4_MIN_R = {"double": 38, "float": 48}
-C4_LAYOUTS = ("auto", "full", "packed_triangle", "symmetric")
+# The choices of codegen.c4_layout (schema/settings.toml), its chooser ("auto") first.
+C4_LAYOUT = schema.get("codegen.c4_layout", "render")
 
 
 def pair_index(i, j):
@@ -141,7 +142,7 @@ def unrolled_kernel(model, scalar):
 
 def choose_c4_layout(requested, r, scalar):
     """The C4 layout of the table form: the one requested, or by r and scalar for `auto`."""
-    if requested != "auto":
+    if requested != C4_LAYOUT.chooser:
         return requested
     if r <= DENSE_C4_MAX_R:
         return "full"

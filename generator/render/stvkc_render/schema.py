@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from . import data_files
 
 TYPES = ("int", "number", "bool", "string", "choice", "table", "array", "vector")
-PLACES = ("scene", "model", "runtime")
+PLACES = ("scene", "model", "runtime", "render")
 
 
 class SchemaError(Exception):
@@ -36,8 +36,15 @@ class Setting:
     le_key: str | None = None
     nullable: bool = False
     values: tuple = ()
+    chooser: str | None = None
+    enum: str | None = None
     member: str | None = None
     why: str = ""
+
+    @property
+    def enumerated(self):
+        """A choice's values other than its chooser: the members of its enum."""
+        return tuple(v for v in self.values if v != self.chooser)
 
     @property
     def leaf(self):
@@ -122,6 +129,10 @@ def _check(s):
             bad(f"default {value!r} is outside its own range ({s.expected()})")
     if s.type == "bool" and s.default is not None and type(s.default) is not bool:
         bad(f"default {s.default!r} is not a boolean")
+    if s.chooser is not None and s.chooser not in s.values:
+        bad(f"chooser '{s.chooser}' is not one of its values")
+    if s.enum is not None and s.type != "choice":
+        bad("an enum is for a choice")
     if "runtime" in s.where and (not s.member or s.default is None):
         bad("a runtime setting needs a member and a default")
     if s.optional and s.default is None:
@@ -160,7 +171,7 @@ SETTINGS, MODEL = load()
 
 
 def get(key, place):
-    """The setting `key` as `place` ("scene", "model", "runtime") reads it."""
+    """The setting `key` as `place` ("scene", "model", "runtime", "render") reads it."""
     return SETTINGS[(key, place)]
 
 
