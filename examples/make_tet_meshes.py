@@ -106,8 +106,22 @@ def two_material_bar():
            "examples/make_tet_meshes.py"] + [line + "," for line in comma_lines(clamp)])
 
 
+def hanging_box():
+    """A 0.2 x 0.2 x 0.4 m box in 4 x 4 x 8 cubes (768 tetrahedra) as TetGen .node/.ele, for the
+    soft body hanging from its top face (z = 0.4) of issue 27."""
+    mesh = BoxMesh(0.2, 0.2, 0.4, 4, 4, 8)
+    head = "# written by examples/make_tet_meshes.py: 4 x 4 x 8 cubes of 0.05 m, six tets each"
+    write("hanging_box/box.node", [f"{len(mesh.vertices)} 3 0 0"] +
+          [f"{v + 1} {' '.join(number(c) for c in p)}" for v, p in enumerate(mesh.vertices)] +
+          [head])
+    write("hanging_box/box.ele", [f"{len(mesh.tets)} 4 0"] +
+          [f"{e + 1} {' '.join(str(v + 1) for v in t)}" for e, t in enumerate(mesh.tets)] +
+          [head])
+
+
 def main():
     two_material_bar()
+    hanging_box()
 
 
 if __name__ == "__main__":

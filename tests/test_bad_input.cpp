@@ -441,6 +441,63 @@ TEST_F(BadInput, BasisSizesBeyondTheModel) {
                {"s.toml:17: basis.size = 4: more than the 3 vectors"});
 }
 
+// ---- basis kinds: Ritz vectors and POD ---------------------------------------------------------
+
+// Each kind's keys: a key of another kind is refused at its line, and each kind's size bound and
+// required key named. The beam scene's [basis] is at line 16, its first key at 17.
+TEST_F(BadInput, BasisKindsTakeTheirOwnKeys) {
+  const std::string ritz = replaced(beam_scene(), "linear_modes = 3", "kind = \"ritz\"\nritz_vectors = 3");
+  write("s.toml", ritz);
+  expect_ok("precompute s.toml -o m.json --quiet");
+  EXPECT_NE(slurp(dir_ / "m.json").find("\"ritz_derivatives\""), std::string::npos);
+  write("s.toml", replaced(ritz, "size = 4", "size = 10"));
+  expect_error("precompute s.toml -o m.json",
+               {"s.toml:19: basis.size = 10: more than the 9 vectors that ritz_vectors = 3 with "
+                "modal derivatives provides"});
+  write("s.toml", ritz + "linear_modes = 3\n");
+  expect_error("precompute s.toml -o m.json",
+               {"s.toml:20: basis.linear_modes: only for kind = \"modes\" (this basis is "
+                "\"ritz\"); the Ritz vectors' count is basis.ritz_vectors"});
+  write("s.toml", ritz + "load_vectors = true\n");
+  expect_error("precompute s.toml -o m.json",
+               {"s.toml:20: basis.load_vectors: Ritz vectors start from the loads' static "
+                "responses already"});
+  write("s.toml", beam_scene() + "ritz_vectors = 4\n");
+  expect_error("precompute s.toml -o m.json",
+               {"s.toml:19: basis.ritz_vectors: only for kind = \"ritz\""});
+  write("s.toml", beam_scene() + "training_scene = \"t.toml\"\n");
+  expect_error("precompute s.toml -o m.json",
+               {"s.toml:19: basis.training_scene: only for kind = \"pod\""});
+  write("s.toml", replaced(beam_scene(), "linear_modes = 3", "kind = \"pod\""));
+  expect_error("precompute s.toml -o m.json",
+               {"s.toml:17: basis.kind = \"pod\" needs basis.training_scene"});
+  write("s.toml", replaced(beam_scene(), "linear_modes = 3", "kind = \"lanczos\""));
+  expect_error("precompute s.toml -o m.json", {"s.toml:17", "lanczos"});
+}
+
+// POD from a training scene: on the same mesh it precomputes; a training scene on another mesh,
+// with other constraints or missing is named with what to do.
+TEST_F(BadInput, PodTrainingSceneMustMatchTheMesh) {
+  const std::string pod =
+      replaced(beam_scene(), "linear_modes = 3", "kind = \"pod\"\ntraining_scene = \"t.toml\"");
+  write("s.toml", pod);
+  // The training scene: the same beam under a tip-down gravity for 20 steps.
+  write("t.toml", replaced(replaced(beam_scene(), "steps = 5", "steps = 20"), "-9.81", "-30.0"));
+  expect_ok("precompute s.toml -o m.json --quiet");
+  EXPECT_NE(slurp(dir_ / "m.json").find("\"pod\""), std::string::npos);
+  write_grid(dir_ / "grid", 2, 1);
+  write("t.toml", beam_scene("grid.ele"));
+  expect_error("precompute s.toml -o m.json",
+               {"s.toml: basis.training_scene t.toml is on another mesh (6 vertices, 4 elements; "
+                "this scene: 63, 80); a POD basis needs the same mesh"});
+  write("t.toml", replaced(beam_scene(), "x_max = 0.0", "x_max = 0.1"));
+  expect_error("precompute s.toml -o m.json",
+               {"s.toml: basis.training_scene t.toml constrains other DOFs",
+                "a POD basis needs the same [[constraints]]"});
+  fs::remove(dir_ / "t.toml");
+  expect_error("precompute s.toml -o m.json", {"t.toml"});
+}
+
 // ---- a user basis ----------------------------------------------------------------------------
 
 TEST_F(BadInput, BadBasisFiles) {

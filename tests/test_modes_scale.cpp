@@ -10,12 +10,14 @@
 #include <Eigen/SVD>
 #include <numbers>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "basis/build_basis.hpp"
 #include "basis/mass_pca.hpp"
 #include "basis/modal_derivatives.hpp"
 #include "basis/modes.hpp"
+#include "basis/ritz_vectors.hpp"
 #include "common/error.hpp"
 #include "fem/stvk_fem.hpp"
 #include "fem_test_util.hpp"
@@ -218,23 +220,60 @@ TEST(ModesScale, ModesThatAreNotMassOrthonormalAreAnError) {
   EXPECT_NE(e.find("modes 0 and 3 of 4 are not mass-orthonormal"), std::string::npos) << e;
 }
 
-// The modes-and-derivatives basis as build_basis forms it (modes, their derivatives, the
-// eigenvalue weights, mass-PCA), and the linear static error of the subspace under gravity.
-struct MdBasis {
+// Each kind of basis as build_basis forms it, and the linear static error of the subspace under
+// gravity and a point force at the tip vertex (the last one): "md" (modes, derivatives, the
+// eigenvalue weights, mass-PCA), "ritz" (load-dependent Ritz vectors of both loads), "ritzd"
+// (Ritz vectors and their derivatives, mass-PCA), "pod" (mass-weighted POD of a linear dynamic
+// run under both loads, sampled at a fortieth of the first period, so that every system of units
+// sees the same physical trajectory).
+struct KindBasis {
   Eigen::MatrixXd U;
   double static_error = 0;
 };
-MdBasis md_basis(const Bar& bar, const Material& mat, double gravity) {
-  MdBasis b;
+constexpr int kUnitBasisSize = 8;
+KindBasis kind_basis(const Bar& bar, const Material& mat, double gravity, double tip_force,
+                     const std::string& kind) {
+  KindBasis b;
   auto run = [&](const auto& fem) {
     const SparseMatrix K0 = fem.rest_stiffness(), M = fem.mass();
     const SparseLdlt ldlt(K0);
-    const Modes m = linear_modes(K0, M, 5, &ldlt);
-    const Eigen::MatrixXd D = modal_derivatives(fem, K0, m.vectors, &ldlt);
-    b.U = mass_pca(weighted_modes_and_derivatives(m.vectors, m.eigenvalues, D, M), M, 8, "basis");
-    Eigen::VectorXd g = Eigen::VectorXd::Zero(K0.rows());
-    for (Eigen::Index i = 1; i < g.size(); i += bar.mesh.dim) g[i] = -gravity;
-    const Eigen::VectorXd f = M * g, u = ldlt.solve(f);
+    const int n = static_cast<int>(K0.rows()), dim = bar.mesh.dim;
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(n), tip = Eigen::VectorXd::Zero(bar.mesh.num_dofs());
+    for (Eigen::Index i = 1; i < g.size(); i += dim) g[i] = -gravity;
+    tip[bar.mesh.num_dofs() - 1] = tip_force;  // the last vertex's last component
+    Eigen::MatrixXd F(n, 2);
+    F.col(0) = M * g;
+    F.col(1) = fem.dofs().restrict(tip);
+    if (kind == "md") {
+      const Modes m = linear_modes(K0, M, 5, &ldlt);
+      const Eigen::MatrixXd D = modal_derivatives(fem, K0, m.vectors, &ldlt);
+      b.U = mass_pca(weighted_modes_and_derivatives(m.vectors, m.eigenvalues, D, M), M,
+                     kUnitBasisSize, "basis");
+    } else if (kind == "ritz") {
+      b.U = ritz_vectors(K0, M, F, kUnitBasisSize, "basis", &ldlt);
+    } else if (kind == "ritzd") {
+      const Eigen::MatrixXd R = ritz_vectors(K0, M, F, 4, "basis", &ldlt);
+      const Eigen::MatrixXd D = modal_derivatives(fem, K0, R, &ldlt);
+      const Eigen::VectorXd lambda = (R.transpose() * (K0 * R)).diagonal();
+      b.U = mass_pca(weighted_modes_and_derivatives(R, lambda, D, M), M, kUnitBasisSize, "basis");
+    } else {
+      // Linear Newmark (trapezoidal) from rest under the sudden loads, 60 steps.
+      const double dt = 2 * std::numbers::pi / std::sqrt(linear_modes(K0, M, 1, &ldlt).eigenvalues[0]) / 40;
+      const SparseMatrix K_eff = K0 + (4 / (dt * dt)) * M;
+      const SparseLdlt step(K_eff), mass(M);
+      const Eigen::VectorXd f = F.rowwise().sum();
+      Eigen::VectorXd u = Eigen::VectorXd::Zero(n), v = u, a = mass.solve(f);
+      Eigen::MatrixXd X(n, 60);
+      for (int t = 0; t < 60; ++t) {
+        const Eigen::VectorXd u_new = step.solve(f + M * ((4 / (dt * dt)) * u + (4 / dt) * v + a));
+        const Eigen::VectorXd a_new = (4 / (dt * dt)) * (u_new - u) - (4 / dt) * v - a;
+        v += 0.5 * dt * (a + a_new);
+        u = u_new, a = a_new;
+        X.col(t) = u;
+      }
+      b.U = mass_pca(X, M, kUnitBasisSize, "basis");
+    }
+    const Eigen::VectorXd f = F.col(0), u = ldlt.solve(f);
     const Eigen::MatrixXd Kr = b.U.transpose() * (K0 * b.U);
     const Eigen::VectorXd u_red = b.U * Kr.ldlt().solve(b.U.transpose() * f);
     b.static_error = (u_red - u).norm() / u.norm();
@@ -260,32 +299,50 @@ double span_sine(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
 // candidate was scaled to unit mass norm, a derivative (∝ ψ²) and a mode (∝ ψ ∝ 1/√(ρ L³)) had a
 // balance that moved with the units: the md static error of a cantilever was 7.3e-3, 1.5e-3 and
 // 4.1e-4 at densities 1e-3, 1e3 and 1e9, and a 1 mm steel bar's 1.5e-2 against 4.0e-3 at 1 m.
-class BasisUnits : public ModesScale {};
+// Every kind of basis: the Ritz vectors and POD (issue 27 item 3) as well as md. A Ritz vector's
+// static error is round-off (gravity's response is its first column), so the static errors are
+// compared to 1e-6 of the reference or 1e-12, whichever is larger.
+class BasisUnits : public ::testing::TestWithParam<std::tuple<int, const char*>> {
+ protected:
+  Bar bar(double length_scale) const {
+    return std::get<0>(GetParam()) == 3 ? bar_3d(length_scale) : bar_2d(length_scale);
+  }
+};
 TEST_P(BasisUnits, DensityAndLengthUnitsChangeNoBasis) {
-  const double E = 1e7, rho = 1000.0, g = 9.81;
-  const MdBasis ref = md_basis(bar(1.0), material(E, rho), g);
+  const std::string kind = std::get<1>(GetParam());
+  const double E = 1e7, rho = 1000.0, g = 9.81, tip = 0.5;
+  const KindBasis ref = kind_basis(bar(1.0), material(E, rho), g, tip, kind);
   struct Case {
     const char* name;
-    double length, E, density, gravity;
+    double length, E, density, gravity, tip;
   };
-  // Millimetres: lengths × 1e3, E in N/mm² (× 1e-6), density in t/mm³ (× 1e-12), g in mm/s².
-  for (const Case& c :
-       {Case{"density x 1e-6", 1.0, E, rho * 1e-6, g}, Case{"density x 1e6", 1.0, E, rho * 1e6, g},
-        Case{"millimetres", 1e3, E * 1e-6, rho * 1e-12, g * 1e3}}) {
-    const MdBasis other = md_basis(bar(c.length), material(c.E, c.density), c.gravity);
+  // Millimetres: lengths × 1e3, E in N/mm² (× 1e-6), density in t/mm³ (× 1e-12), g in mm/s²;
+  // a force in t·mm/s² is a newton. Density × c: the tip force × c too, so that both loads keep
+  // their ratio (the Ritz vectors' and the trajectory's mix of the two is physics, not units).
+  for (const Case& c : {Case{"density x 1e-6", 1.0, E, rho * 1e-6, g, tip * 1e-6},
+                        Case{"density x 1e6", 1.0, E, rho * 1e6, g, tip * 1e6},
+                        Case{"millimetres", 1e3, E * 1e-6, rho * 1e-12, g * 1e3, tip}}) {
+    const KindBasis other =
+        kind_basis(bar(c.length), material(c.E, c.density), c.gravity, c.tip, kind);
     const double sine = span_sine(ref.U, other.U);
-    const double error_change = std::abs(other.static_error - ref.static_error) / ref.static_error;
     fmt::print(
-        "{}D {}: sin of the largest principal angle {:.2g}; static error {:.6g} (1 m: "
+        "{}D {} {}: sin of the largest principal angle {:.2g}; static error {:.6g} (1 m: "
         "{:.6g})\n",
-        GetParam(), c.name, sine, other.static_error, ref.static_error);
+        std::get<0>(GetParam()), kind, c.name, sine, other.static_error, ref.static_error);
     EXPECT_LT(sine, 1e-8) << c.name;
-    EXPECT_LT(error_change, 1e-6) << c.name;
+    EXPECT_NEAR(other.static_error, ref.static_error,
+                std::max(1e-6 * ref.static_error, 1e-12))
+        << c.name;
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Dims, BasisUnits, ::testing::Values(3, 2),
-                         [](const auto& info) { return fmt::format("d{}", info.param); });
+INSTANTIATE_TEST_SUITE_P(DimsAndKinds, BasisUnits,
+                         ::testing::Combine(::testing::Values(3, 2),
+                                            ::testing::Values("md", "ritz", "ritzd", "pod")),
+                         [](const auto& info) {
+                           return fmt::format("d{}_{}", std::get<0>(info.param),
+                                              std::get<1>(info.param));
+                         });
 
 }  // namespace
 }  // namespace stvkc

@@ -9,7 +9,10 @@
 #include <map>
 #include <sstream>
 
+#include "fem/stvk_fem.hpp"
+#include "fem_test_util.hpp"
 #include "report/report_table.hpp"
+#include "report/trajectory_errors.hpp"
 #include "test_temp_path.hpp"
 
 namespace {
@@ -65,6 +68,81 @@ TEST(Report, ThresholdSentencesReadRight) {
             "- pca: within 5% trajectory error from r = 30; 1% not reached at any r up to 30\n");
 }
 
+// The bound by hand: M = diag(1, 2, 1), U = (1, 1, 0), two states u1 = (1, 0, 0), u2 = (1, 1, 1).
+// Euclidean: u1 fits as (1/2)U, residual (1/2, −1/2, 0) of norm 1/√2; u2 as U, residual (0, 0, 1)
+// of norm 1; over max ‖u‖ = √3 that is 1/√3. Mass norm: u1 fits as (1/3)U (UᵀMu1 / UᵀMU),
+// residual (2/3, −1/3, 0) of M-norm √(2/3); u2 as U, residual (0, 0, 1) of M-norm 1; over
+// max ‖u‖_M = 2 that is 1/2.
+TEST(Report, BoundEqualsTheProjectionByHand) {
+  stvkc::SparseMatrix M(3, 3);
+  M.insert(0, 0) = 1, M.insert(1, 1) = 2, M.insert(2, 2) = 1;
+  Eigen::MatrixXd U(3, 1), full(3, 2);
+  U << 1, 1, 0;
+  full << 1, 1, 0, 1, 0, 1;
+  const stvkc::TrajectoryErrors b = stvkc::subspace_bound(U, full, M);
+  EXPECT_NEAR(b.euclid, 1 / std::sqrt(3.0), 1e-15);
+  EXPECT_NEAR(b.mass, 0.5, 1e-15);
+}
+
+// A small mesh's mass matrix, its constrained rows zero as the report's U and trajectory have them.
+struct SmallMesh {
+  stvkc::SparseMatrix M;
+  std::vector<int> free;
+  int dofs = 0;
+};
+SmallMesh small_mesh() {
+  const stvkc::Mesh mesh = stvkc::testing::grid_mesh(4, 2, 1.0, 0.25);
+  std::vector<int> fixed;
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    if (mesh.vertices(0, v) == 0.0) fixed.push_back(2 * v), fixed.push_back(2 * v + 1);
+  stvkc::Material mat;
+  mat.youngs_modulus = 1e5, mat.poisson_ratio = 0.3, mat.density = 1000.0;
+  const stvkc::StvkFem<2> fem(mesh, mat, fixed);
+  return {fem.mass_all_dofs(), fem.dofs().free_dofs(), fem.dofs().num_dofs()};
+}
+
+// A random matrix with `cols` columns over the free DOFs (rows of fixed DOFs zero).
+Eigen::MatrixXd on_free_rows(const SmallMesh& s, int cols, unsigned seed) {
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(s.dofs, cols);
+  for (int c = 0; c < cols; ++c) {
+    const Eigen::VectorXd v =
+        stvkc::testing::random_vector(static_cast<int>(s.free.size()), 1.0, seed + c);
+    for (size_t i = 0; i < s.free.size(); ++i) X(s.free[i], c) = v[i];
+  }
+  return X;
+}
+
+// With r = every free DOF, any trajectory is in the span: the bound is round-off (measured
+// 4e-16 and 3e-16).
+TEST(Report, BoundIsZeroForABasisOfTheWholeSpace) {
+  const SmallMesh s = small_mesh();
+  const Eigen::MatrixXd U = on_free_rows(s, static_cast<int>(s.free.size()), 1);
+  const Eigen::MatrixXd full = on_free_rows(s, 30, 100);
+  const stvkc::TrajectoryErrors b = stvkc::subspace_bound(U, full, s.M);
+  EXPECT_LT(b.euclid, 1e-12);
+  EXPECT_LT(b.mass, 1e-12);
+}
+
+// Whatever q a reduced run takes, its error in either norm is at least the bound of its norm:
+// each is the best any trajectory in span(U) can do.
+TEST(Report, BoundIsAtMostAnyReducedError) {
+  const SmallMesh s = small_mesh();
+  const Eigen::MatrixXd U = on_free_rows(s, 4, 7), full = on_free_rows(s, 20, 50);
+  const stvkc::TrajectoryErrors b = stvkc::subspace_bound(U, full, s.M);
+  EXPECT_GT(b.euclid, 0.1);  // 4 of 20 free DOFs: far from the random trajectory
+  for (unsigned seed = 0; seed < 20; ++seed) {
+    Eigen::MatrixXd q(4, 20);
+    for (int t = 0; t < 20; ++t) q.col(t) = stvkc::testing::random_vector(4, 1.0, 1000 + 20 * seed + t);
+    const stvkc::TrajectoryErrors e = stvkc::trajectory_errors(U, q, full, s.M);
+    EXPECT_LE(b.euclid, e.euclid) << seed;
+    EXPECT_LE(b.mass, e.mass) << seed;
+  }
+  // And the best q reaches it: the M-orthogonal coefficients give the mass-norm bound exactly.
+  const Eigen::MatrixXd G = U.transpose() * (s.M * U);
+  const Eigen::MatrixXd q_best = G.ldlt().solve(U.transpose() * (s.M * full));
+  EXPECT_NEAR(stvkc::trajectory_errors(U, q_best, full, s.M).mass, b.mass, 1e-14);
+}
+
 TEST(Report, SmallSceneTableIsCompleteFiniteAndConsistent) {
   const fs::path dir = test_temp_path("stvkc_test_report");
   fs::remove_all(dir);
@@ -107,6 +185,10 @@ TEST(Report, SmallSceneTableIsCompleteFiniteAndConsistent) {
       const double err = num(row, "trajectory_error");
       EXPECT_TRUE(std::isfinite(err) && err >= 0);
       EXPECT_TRUE(std::isfinite(num(row, "trajectory_error_mass")));
+      // The best trajectory in span(U) is no worse than the reduced run, in either norm.
+      EXPECT_LE(num(row, "bound"), err) << row.at("basis") << " r = " << r;
+      EXPECT_LE(num(row, "bound_mass"), num(row, "trajectory_error_mass")) << row.at("basis");
+      EXPECT_GT(num(row, "bound"), 0) << row.at("basis") << " r = " << r;
       EXPECT_GT(num(row, "compile_s"), 0);
       EXPECT_GE(num(row, "precompute_s"), 0);
       // A compiled r ≤ 8 step is microseconds; the full space is milliseconds.

@@ -7,6 +7,7 @@
 #include "basis/mass_pca.hpp"
 #include "basis/modal_derivatives.hpp"
 #include "basis/modes.hpp"
+#include "basis/ritz_vectors.hpp"
 #include "common/error.hpp"
 #include "common/pairs.hpp"
 #include "common/progress.hpp"
@@ -26,6 +27,83 @@ Eigen::MatrixXd weighted_modes_and_derivatives(const Eigen::MatrixXd& modes,
                                     mass_normalized(derivatives.col(pair_index(i, j)), M);
   return X;
 }
+
+namespace {
+
+Eigen::MatrixXd free_forces(const Problem& p) {
+  Eigen::MatrixXd forces(p.fem->num_free(), static_cast<Eigen::Index>(p.loads.size()));
+  for (std::size_t l = 0; l < p.loads.size(); ++l)
+    forces.col(static_cast<Eigen::Index>(l)) = p.fem->dofs().restrict(p.loads[l].force);
+  return forces;
+}
+
+// basis.kind = "ritz": the first `size` of ritz_vectors Ritz vectors, or with modal derivatives
+// the mass-PCA of them and their derivatives, weighted as modes are with each vector's Rayleigh
+// quotient as its eigenvalue (unit-free: the weights are ratios, the candidates M-normalized).
+Basis ritz_basis(const Problem& p, const BasisOptions& options) {
+  const BasisSpec& spec = p.scene.basis;
+  const Fem& fem = *p.fem;
+  const std::string what = p.scene.file.filename().string() + ": [basis]";
+  const int k = spec.ritz_vectors;
+  if (k > fem.num_free() || spec.size > fem.num_free())
+    fail("{} asks for {} Ritz vectors but the model has only {} free DOFs; ask for fewer", what,
+         std::max(k, spec.size), fem.num_free());
+  Progress progress("basis", 2, options.progress);
+  const SparseMatrix K0 = fem.rest_stiffness(), M = fem.mass();
+  const Eigen::MatrixXd R = ritz_vectors(K0, M, free_forces(p), k, what, p.K0_ldlt.get());
+  progress.update(1);
+  Basis b;
+  if (spec.modal_derivatives) {
+    const Eigen::MatrixXd D = modal_derivatives(fem, K0, R, p.K0_ldlt.get());
+    const Eigen::VectorXd lambda = (R.transpose() * (K0 * R)).diagonal();
+    b.U = mass_pca(weighted_modes_and_derivatives(R, lambda, D, M), M, spec.size, what);
+  } else {
+    b.U = R.leftCols(spec.size);
+    mass_orthonormalize(b.U, M, what);
+    fix_signs(b.U);
+  }
+  progress.update(2);
+  b.info.kind = spec.modal_derivatives ? "ritz_derivatives" : "ritz";
+  b.info.linear_modes = k;
+  b.info.modal_derivatives = spec.modal_derivatives;
+  b.info.size = spec.size;
+  return b;
+}
+
+// basis.kind = "pod": the mass-weighted POD of the training run's states, that is mass-PCA of
+// the snapshots (the SVD of M^½ X mapped back), after the load vectors when asked for.
+Basis pod_basis(const Problem& p, const BasisOptions& options) {
+  const BasisSpec& spec = p.scene.basis;
+  const Fem& fem = *p.fem;
+  const std::string scene_name = p.scene.file.filename().string();
+  const std::string what = scene_name + ": [basis]";
+  if (!options.snapshots)
+    fail("{}: a POD basis needs the training run's snapshots, which this command does not make",
+         what);
+  const Eigen::MatrixXd& X = *options.snapshots;
+  if (X.rows() != fem.num_free())
+    fail("{}: the training snapshots have {} DOFs but the model has {} free DOFs", what, X.rows(),
+         fem.num_free());
+  if (spec.size > fem.num_free())
+    fail("{}: basis.size = {} but the model has only {} free DOFs", what, spec.size,
+         fem.num_free());
+  const SparseMatrix M = fem.mass();
+  Basis b;
+  if (spec.load_vectors) {
+    const LoadVectors lv =
+        static_load_vectors(fem.rest_stiffness(), M, free_forces(p), scene_name, p.K0_ldlt.get());
+    for (const std::string& n : lv.notes) fmt::print(stderr, "stvkc: warning: {}\n", n);
+    b.U = basis_with_load_vectors(lv.vectors, X, M, spec.size, what);
+    b.info.load_vectors = std::min(spec.size, static_cast<int>(lv.kept.size()));
+  } else {
+    b.U = mass_pca(X, M, spec.size, what);
+  }
+  b.info.kind = "pod";
+  b.info.size = spec.size;
+  return b;
+}
+
+}  // namespace
 
 Basis build_basis(const Problem& p, const BasisOptions& options) {
   const BasisSpec& spec = p.scene.basis;
@@ -48,6 +126,8 @@ Basis build_basis(const Problem& p, const BasisOptions& options) {
     }
     return b;
   }
+  if (spec.kind == "ritz") return ritz_basis(p, options);
+  if (spec.kind == "pod") return pod_basis(p, options);
   const int k = spec.linear_modes;
   if (k >= fem.num_free())
     fail("{}: basis.linear_modes = {} but the model has only {} free DOFs; ask for fewer modes",
@@ -76,9 +156,7 @@ Basis build_basis(const Problem& p, const BasisOptions& options) {
       weighted_modes_and_derivatives(modes.vectors, modes.eigenvalues, derivatives, M);
   const std::string what = scene_name + ": [basis]";
   if (spec.load_vectors) {
-    Eigen::MatrixXd forces(fem.num_free(), num_loads);
-    for (int l = 0; l < num_loads; ++l) forces.col(l) = fem.dofs().restrict(p.loads[l].force);
-    const LoadVectors lv = static_load_vectors(K0, M, forces, scene_name, K0_ldlt);
+    const LoadVectors lv = static_load_vectors(K0, M, free_forces(p), scene_name, K0_ldlt);
     for (const std::string& n : lv.notes) fmt::print(stderr, "stvkc: warning: {}\n", n);
     if (spec.modal_derivatives) {
       const Eigen::MatrixXd D = weighted_load_derivatives(fem, K0, M, modes.vectors,

@@ -1,7 +1,9 @@
 #pragma once
-// The reduced basis of a scene, from its [basis] table: linear modes, optionally with modal
-// derivatives, reduced by mass-PCA; or a user basis from a file.
+// The reduced basis of a scene, from its [basis] table: linear modes or load-dependent Ritz
+// vectors, optionally with their modal derivatives, reduced by mass-PCA; POD of a training run's
+// snapshots; or a user basis from a file.
 #include <Eigen/Core>
+#include <memory>
 
 #include "basis/basis_info.hpp"
 #include "fem/problem.hpp"
@@ -15,7 +17,11 @@ struct Basis {
 };
 
 struct BasisOptions {
+  explicit BasisOptions(bool show_progress = true) : progress(show_progress) {}
   bool progress = true;
+  // kind "pod": the training run's states, free DOFs × states. The full-space simulator is a
+  // later stage (sim/training_snapshots.hpp runs it), so the caller brings them.
+  std::shared_ptr<const Eigen::MatrixXd> snapshots;
 };
 
 Basis build_basis(const Problem& problem, const BasisOptions& options = {});

@@ -7,6 +7,7 @@
 #include "model/model_file.hpp"
 #include "reduced/precompute.hpp"
 #include "reduced/reduced_model.hpp"
+#include "sim/training_snapshots.hpp"
 
 namespace stvkc {
 
@@ -52,6 +53,7 @@ ReducedModel reduced_model_for(const SolveChoice& choice, const Problem& p) {
   }
   PrecomputeOptions o;
   o.progress = !choice.quiet;
+  add_training_snapshots(p, o);
   return precompute(p, o);
 }
 

@@ -11,6 +11,7 @@
 #include "reduced/precompute.hpp"
 #include "reduced/reduced_model.hpp"
 #include "scene/scene_toml.hpp"
+#include "sim/training_snapshots.hpp"
 
 namespace stvkc {
 
@@ -52,6 +53,7 @@ int cmd_precompute(const PrecomputeArgs& a) {
     PrecomputeOptions o;
     o.progress = !a.quiet;
     o.threads = a.threads;
+    add_training_snapshots(p, o);
     PrecomputeTimings t;
     m = precompute(p, o, &t);
     fmt::print(stderr, "precompute: r = {} ({} basis), basis {:.3f} s, coefficients {:.3f} s\n",

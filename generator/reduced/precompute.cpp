@@ -92,6 +92,7 @@ ReducedModel precompute(const Problem& p, const PrecomputeOptions& options,
         fmt::format("{}: basis.size = {}", p.scene.file.string(), p.scene.basis.size));
   BasisOptions bo;
   bo.progress = options.progress;
+  bo.snapshots = options.snapshots;
   const Basis basis = build_basis(p, bo);
   if (timings) timings->basis_seconds = seconds_since(t0);
   return reduce(p, basis, options, timings);

@@ -10,6 +10,7 @@ namespace stvkc {
 struct PrecomputeOptions {
   bool progress = true;
   int threads = 0;
+  std::shared_ptr<const Eigen::MatrixXd> snapshots;  // BasisOptions::snapshots (a POD basis)
 };
 
 struct PrecomputeTimings {

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stvk/central_difference.hpp>
 #include <stvk/safe_newmark.hpp>
 
@@ -16,10 +17,12 @@
 #include "reduced/projected_model.hpp"
 #include "reduced/reference_evaluator.hpp"
 #include "report/compiled_solver.hpp"
+#include "report/trajectory_errors.hpp"
 #include "scene/scene_toml.hpp"
 #include "sim/full_newmark.hpp"
 #include "sim/reduced_simulation.hpp"
 #include "sim/static_solve.hpp"
+#include "sim/training_snapshots.hpp"
 
 namespace stvkc {
 
@@ -67,46 +70,46 @@ StepCost step_cost(const Model& model, const ReducedModel& m, int steps) {
   return c;
 }
 
-struct Errors {
-  double euclid = kNaN, mass = kNaN;
-};
-
-// max_t ‖U q_t − u_t‖ / max_t ‖u_t‖ in the Euclidean and the mass norm, over the steps both ran.
-Errors trajectory_errors(const Eigen::MatrixXd& U, const Eigen::MatrixXd& q,
-                         const Eigen::MatrixXd& full, const SparseMatrix& M) {
-  const Eigen::Index n = std::min(q.cols(), full.cols());
-  const Eigen::MatrixXd e = U * q.leftCols(n) - full.leftCols(n);
-  const Eigen::MatrixXd Me = M * e, Mu = M * full;
-  double num = 0, den = 0, num_m = 0, den_m = 0;
-  for (Eigen::Index t = 0; t < full.cols(); ++t) {
-    den = std::max(den, full.col(t).norm());
-    den_m = std::max(den_m, std::sqrt(std::max(0.0, full.col(t).dot(Mu.col(t)))));
-  }
-  for (Eigen::Index t = 0; t < n; ++t) {
-    num = std::max(num, e.col(t).norm());
-    num_m = std::max(num_m, std::sqrt(std::max(0.0, e.col(t).dot(Me.col(t)))));
-  }
-  return {den > 0 ? num / den : 0.0, den_m > 0 ? num_m / den_m : 0.0};
+// The smallest k whose k vectors and their k(k+1)/2 derivatives cover `size`.
+int with_derivatives_for(int size) {
+  int k = 1;
+  while (k + k * (k + 1) / 2 < size) ++k;
+  return k;
 }
 
 Scene scene_for_basis(Scene scene, const std::string& basis, int size) {
   scene.basis.file.reset();
   scene.basis.size = size;
-  if (basis == "lma") {
+  const std::optional<std::filesystem::path> training = scene.basis.training_scene;
+  scene.basis.kind = "modes";
+  scene.basis.training_scene.reset();
+  scene.basis.load_vectors = false;
+  if (basis == "ritz" || basis == "ritzd") {
+    scene.basis.kind = "ritz";
+    scene.basis.modal_derivatives = basis == "ritzd";
+    scene.basis.ritz_vectors = basis == "ritzd" ? with_derivatives_for(size) : size;
+  } else if (basis == "pod") {
+    if (!training)
+      fail(
+          "{}: --bases pod needs basis.training_scene in the scene's [basis] table (with "
+          "kind = \"pod\"): the scene whose full-space run gives the snapshots",
+          scene.file.string());
+    scene.basis.kind = "pod";
+    scene.basis.modal_derivatives = false;
+    scene.basis.training_scene = training;
+  } else if (basis == "lma") {
     scene.basis.modal_derivatives = false;
     scene.basis.linear_modes = size;
   } else if (basis == "md" || basis == "mdl") {
     scene.basis.modal_derivatives = true;
     scene.basis.load_vectors = basis == "mdl";
     // Enough modes that modes + derivatives cover the largest size.
-    while (scene.basis.linear_modes +
-               scene.basis.linear_modes * (scene.basis.linear_modes + 1) / 2 <
-           size)
-      ++scene.basis.linear_modes;
+    scene.basis.linear_modes = std::max(scene.basis.linear_modes, with_derivatives_for(size));
   } else {
     fail(
-        "report: unknown basis '{}'; use lma (linear modes), md (modes + modal derivatives) or "
-        "mdl (modes, derivatives and load vectors)",
+        "report: unknown basis '{}'; use lma (linear modes), md (modes + modal derivatives), "
+        "mdl (modes, derivatives and load vectors), ritz (load-dependent Ritz vectors), ritzd "
+        "(Ritz vectors + derivatives) or pod (POD of the scene's basis.training_scene)",
         basis);
   }
   return scene;
@@ -194,6 +197,7 @@ ReportResult run_report(const ReportOptions& o) {
     note(o.progress, fmt::format("basis {}: precompute at r = {}", basis, max_r));
     PrecomputeOptions po;
     po.progress = o.progress;
+    add_training_snapshots(p, po);
     PrecomputeTimings timings;
     const ReducedModel big = precompute(p, po, &timings);
     const double precompute_s = timings.basis_seconds + timings.coefficient_seconds;
@@ -220,7 +224,8 @@ ReportResult run_report(const ReportOptions& o) {
 
       note(o.progress, fmt::format("basis {}, r = {}: run", basis, r));
       const SolverRun run = run_solver(solver, r, steps);
-      const Errors err = trajectory_errors(m.U, run.q, full, M_all);
+      const TrajectoryErrors err = trajectory_errors(m.U, run.q, full, M_all);
+      const TrajectoryErrors bound = subspace_bound(m.U, full, M_all);
       ReportRow g;
       g.method = fmt::format("generated ({})", solver.form);
       g.basis = basis;
@@ -231,6 +236,8 @@ ReportResult run_report(const ReportOptions& o) {
       g.speedup = full_step_us / run.median_step_us;
       g.trajectory_error = err.euclid;
       g.trajectory_error_mass = err.mass;
+      g.bound = bound.euclid;
+      g.bound_mass = bound.mass;
       g.static_error = static_err;
       g.fallbacks = run.fallbacks;
       g.diverged_at = run.diverged_at;
@@ -244,7 +251,7 @@ ReportResult run_report(const ReportOptions& o) {
       ReducedSimStats rs = simulate_reduced(
           m, [&](int step, double, const Eigen::VectorXd& q) { q_ref.col(step) = q; }, false,
           false);
-      const Errors ref_err = trajectory_errors(m.U, q_ref.leftCols(rs.steps + 1), full, M_all);
+      const TrajectoryErrors ref_err = trajectory_errors(m.U, q_ref.leftCols(rs.steps + 1), full, M_all);
       ReportRow e = g;
       e.method = "reference evaluator";
       e.compile_seconds = kNaN;

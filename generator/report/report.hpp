@@ -5,6 +5,7 @@
 // pick (full space, projection without precomputation, the generic-table reference evaluator).
 #include <Eigen/Core>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,10 @@ struct ReportRow {
   double speedup = 0.0;             // full-space step / this step
   double trajectory_error = 0.0;  // max_t ‖u − u_full‖ / max_t ‖u_full‖; NaN where not run
   double trajectory_error_mass = 0.0;  // the same in the mass norm
+  // The best trajectory in span(U), in each norm (report/trajectory_errors.hpp); NaN for the
+  // full space.
+  double bound = std::numeric_limits<double>::quiet_NaN();
+  double bound_mass = std::numeric_limits<double>::quiet_NaN();
   double static_error = 0.0;           // ‖u_s − u_s,full‖ / ‖u_s,full‖
   int fallbacks = 0;
   int diverged_at = -1;

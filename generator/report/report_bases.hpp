@@ -12,10 +12,13 @@ struct ReportBasis {
   std::string_view label;  // the table's basis column
 };
 
-inline constexpr std::array<ReportBasis, 3> kReportBases = {{
+inline constexpr std::array<ReportBasis, 6> kReportBases = {{
     {"lma", "linear modes", "linear modes"},
     {"md", "modes + modal derivatives", "modes + derivatives"},
     {"mdl", "modes, derivatives + load vectors", "modes + derivatives + loads"},
+    {"ritz", "load-dependent Ritz vectors", "Ritz vectors"},
+    {"ritzd", "Ritz vectors + modal derivatives", "Ritz + derivatives"},
+    {"pod", "POD of the training scene", "POD (training scene)"},
 }};
 
 constexpr const ReportBasis* find_report_basis(std::string_view name) {

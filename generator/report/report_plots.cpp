@@ -112,6 +112,14 @@ std::vector<fs::path> draw_plots(const ReportResult& res, const fs::path& dir) {
       }
       data.print("\n\n");
     }
+    // Then per basis its bound (the best trajectory in span(U)) at the same step times, so each
+    // basis's points have their floor beside them: the gap between is the reduced dynamics'.
+    for (const auto& b : order) {
+      data.print("# {}: best in span(U)\n", basis_title(b));
+      for (const ReportRow* row : by_basis[b])
+        data.print("{} {}\n", row->step_us, std::max(row->bound, 1e-16));
+      data.print("\n\n");
+    }
     // The last block: the labels, as separated_labels leaves them.
     data.print("# labels\n");
     // The spans of the axes in decades (at least one): the x axis runs to twice the full-space
@@ -144,12 +152,20 @@ std::vector<fs::path> draw_plots(const ReportResult& res, const fs::path& dir) {
         4 * max_error, full_us, full_us, full_us, full_us, full_us * 2);
     body += "plot ";
     for (size_t i = 0; i < order.size(); ++i)
-      body += fmt::format("{}{} index {} using 1:2 with linespoints lw 2 pt 7 title {} noenhanced",
-                          i ? ", " : "", gnuplot_quoted("error_vs_time.dat"), i,
+      body += fmt::format(
+          "{}{} index {} using 1:2 with linespoints lw 2 pt 7 lc {} title {} noenhanced",
+          i ? ", " : "", gnuplot_quoted("error_vs_time.dat"), i, i + 1,
                           gnuplot_quoted(basis_title(order[i])));
-    body +=
-        fmt::format("{}{} index {} using 1:2:3 with labels offset 0,1 notitle",
-                    order.empty() ? "" : ", ", gnuplot_quoted("error_vs_time.dat"), order.size());
+    // The bounds in the same colour as their basis (linecolor i + 1 is the default colour of the
+    // i-th line), dashed with open points.
+    for (size_t i = 0; i < order.size(); ++i)
+      body += fmt::format(
+          ", {} index {} using 1:2 with linespoints lw 1.5 dt 2 pt 6 lc {} title {} noenhanced",
+          gnuplot_quoted("error_vs_time.dat"), order.size() + i, i + 1,
+          gnuplot_quoted(basis_title(order[i]) + ": best in span(U)"));
+    body += fmt::format("{}{} index {} using 1:2:3 with labels offset 0,1 notitle",
+                        order.empty() ? "" : ", ", gnuplot_quoted("error_vs_time.dat"),
+                        2 * order.size());
     plot_twice(dir, "error_vs_time", body, "900,600", "900,600");
     written.push_back(dir / "error_vs_time.svg");
     written.push_back(dir / "error_vs_time.png");

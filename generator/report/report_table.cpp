@@ -29,16 +29,17 @@ std::string basis_label(const std::string& b) {
 std::string report_markdown(const ReportResult& res) {
   std::string s = fmt::format(
       "| method | basis | r | precompute s | compile s | step µs | speedup | trajectory error | "
-      "error (mass norm) | static error | Newton/step | fallbacks |\n"
-      "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
+      "error (mass norm) | best in span(U) | best (mass norm) | static error | Newton/step | fallbacks |\n"
+      "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
   for (const ReportRow& row : res.rows) {
     s += fmt::format(
-        "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {}{} |\n", row.method,
+        "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {}{} |\n", row.method,
         basis_label(row.basis), row.r, cell(row.precompute_seconds, "{:.2f}"),
         cell(row.compile_seconds, "{:.2f}"), cell(row.step_us, "{:.3g}"),
         cell(row.speedup, "{:.3g}×"),
         row.method == "full space" ? "0 (reference)" : cell(row.trajectory_error, "{:.2e}"),
         row.method == "full space" ? "0" : cell(row.trajectory_error_mass, "{:.2e}"),
+        cell(row.bound, "{:.2e}"), cell(row.bound_mass, "{:.2e}"),
         row.method == "full space" ? "0" : cell(row.static_error, "{:.2e}"),
         cell(row.mean_newton, "{:.3g}"), row.fallbacks,
         row.diverged_at >= 0 ? fmt::format(" (diverged at step {})", row.diverged_at) : "");
@@ -49,12 +50,13 @@ std::string report_markdown(const ReportResult& res) {
 std::string report_csv(const ReportResult& res) {
   std::string s =
       "method,basis,r,precompute_s,compile_s,step_us,speedup,trajectory_error,"
-      "trajectory_error_mass,static_error,mean_newton,fallbacks,diverged_at\n";
+      "trajectory_error_mass,bound,bound_mass,static_error,mean_newton,fallbacks,diverged_at\n";
   auto num = [](double x) { return std::isnan(x) ? std::string() : fmt::format("{}", x); };
   for (const ReportRow& row : res.rows)
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", row.method, row.basis, row.r,
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", row.method, row.basis, row.r,
                      num(row.precompute_seconds), num(row.compile_seconds), num(row.step_us),
-                     num(row.speedup), num(row.trajectory_error), num(row.trajectory_error_mass),
+                     num(row.speedup), num(row.trajectory_error), num(row.trajectory_error_mass), num(row.bound),
+                     num(row.bound_mass),
                      num(row.static_error), num(row.mean_newton), row.fallbacks, row.diverged_at);
   return s;
 }

@@ -122,6 +122,13 @@ struct Integrator {
 };
 
 struct BasisSpec {
+  // What the basis is made from: linear modes, load-dependent Ritz vectors (each optionally with
+  // their modal derivatives) or POD of a training run; one of schema::basis_method_values.
+  std::string kind{schema::basis_method.default_value};
+  int ritz_vectors = schema::basis_ritz_vectors.default_value;
+  // kind "pod": the scene whose full-space run gives the snapshots, resolved against the scene
+  // folder. It must be on the same mesh with the same constraints.
+  std::optional<std::filesystem::path> training_scene;
   int linear_modes = schema::basis_linear_modes.default_value;
   bool modal_derivatives = schema::basis_modal_derivatives.default_value;
   int size = schema::basis_size.default_value;

@@ -615,6 +615,10 @@ BasisSpec Reader::read_basis(const toml::table& root, const std::filesystem::pat
   auto derivatives = setting(*t, p, schema::basis_modal_derivatives);
   auto size = setting(*t, p, schema::basis_size);
   auto load_vectors = setting(*t, p, schema::basis_load_vectors);
+  auto kind = choice(*t, p, schema::basis_method);
+  auto ritz = setting(*t, p, schema::basis_ritz_vectors);
+  auto training = string(*t, p, schema::basis_training_scene.leaf);
+  if (kind) b.kind = kind->value;
   if (auto file = string(*t, p, schema::basis_file.leaf)) {
     check(*file, !file->value.empty(), "must name a basis file");
     // A user basis replaces the generated one, so the keys that shape the generated one clash.
@@ -623,6 +627,9 @@ BasisSpec Reader::read_basis(const toml::table& root, const std::filesystem::pat
     if (derivatives) clashes.emplace_back(derivatives->line, derivatives->path);
     if (size) clashes.emplace_back(size->line, size->path);
     if (load_vectors) clashes.emplace_back(load_vectors->line, load_vectors->path);
+    if (kind) clashes.emplace_back(kind->line, kind->path);
+    if (ritz) clashes.emplace_back(ritz->line, ritz->path);
+    if (training) clashes.emplace_back(training->line, training->path);
     if (!clashes.empty()) {
       std::sort(clashes.begin(), clashes.end());
       fail_at(clashes[0].first,
@@ -636,7 +643,47 @@ BasisSpec Reader::read_basis(const toml::table& root, const std::filesystem::pat
   if (derivatives) b.modal_derivatives = derivatives->value;
   if (load_vectors) b.load_vectors = load_vectors->value;
   if (size) b.size = size->value;
-  if (!b.file) {
+  if (ritz) b.ritz_vectors = ritz->value;
+  // Each kind's own keys, refused with another kind, which would ignore them.
+  if (modes && b.kind != "modes")
+    fail_at(modes->line, "{}: only for kind = \"modes\" (this basis is \"{}\"){}", modes->path,
+            b.kind, b.kind == "ritz" ? "; the Ritz vectors' count is basis.ritz_vectors" : "");
+  if (ritz && b.kind != "ritz")
+    fail_at(ritz->line, "{}: only for kind = \"ritz\" (this basis is \"{}\"); remove it",
+            ritz->path, b.kind);
+  if (training) {
+    check(*training, !training->value.empty(), "must name a scene file");
+    if (b.kind != "pod")
+      fail_at(training->line, "{}: only for kind = \"pod\" (this basis is \"{}\"); remove it",
+              training->path, b.kind);
+    b.training_scene = scene_path.parent_path() / training->value;
+  } else if (b.kind == "pod" && !b.file) {
+    fail_at(kind->line,
+            "basis.kind = \"pod\" needs basis.training_scene, the scene whose full-space run "
+            "gives the snapshots (another load or time window than this one); add it");
+  }
+  if (b.kind == "ritz" && load_vectors && load_vectors->value)
+    fail_at(load_vectors->line,
+            "{}: Ritz vectors start from the loads' static responses already; remove it",
+            load_vectors->path);
+  if (b.kind == "pod" && derivatives)
+    fail_at(derivatives->line,
+            "{}: a POD basis has no modal derivatives; remove it or use kind = \"modes\" or "
+            "\"ritz\"",
+            derivatives->path);
+  if (b.kind == "ritz" && !b.file) {
+    const long k = b.ritz_vectors;
+    const long available = b.modal_derivatives ? k + k * (k + 1) / 2 : k;
+    if (b.size > available) {
+      const int line = size ? size->line : (ritz ? ritz->line : line_of(*t));
+      fail_at(line,
+              "basis.size = {}: more than the {} vectors that ritz_vectors = {} {} provides; "
+              "lower size or raise ritz_vectors",
+              b.size, available, k,
+              b.modal_derivatives ? "with modal derivatives" : "without modal derivatives");
+    }
+  }
+  if (b.kind == "modes" && !b.file) {
     // The basis is reduced from the linear modes and, optionally, their pairwise derivatives.
     const long m = b.linear_modes;
     const long loads = b.load_vectors ? static_cast<long>(num_loads) : 0;

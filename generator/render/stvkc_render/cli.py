@@ -133,6 +133,9 @@ def plan(path, form_requested, size=None):
     basis_file = scene.get("basis", {}).get("file")
     if isinstance(basis_file, str):
         deps.append(os.path.normpath(os.path.join(folder, basis_file)))
+    training = scene.get("basis", {}).get("training_scene")  # a POD basis's snapshots
+    if isinstance(training, str):
+        deps.append(os.path.normpath(os.path.join(folder, training)))
     embed = get("codegen", "embed_mesh", SCENE_DEFAULTS["codegen.embed_mesh"], (bool,))
     requested = form_requested or get("codegen", "form", SCENE_DEFAULTS["codegen.form"],
                                       (str,))
