@@ -444,7 +444,7 @@ TEST_F(BadInput, BasisSizesBeyondTheModel) {
 // ---- basis kinds: Ritz vectors and POD ---------------------------------------------------------
 
 // Each kind's keys: a key of another kind is refused at its line, and each kind's size bound and
-// required key named. The beam scene's [basis] is at line 16, its first key at 17.
+// required key named. The beam scene's [basis] is at line 15, its first key at 16.
 TEST_F(BadInput, BasisKindsTakeTheirOwnKeys) {
   const std::string ritz = replaced(beam_scene(), "linear_modes = 3", "kind = \"ritz\"\nritz_vectors = 3");
   write("s.toml", ritz);
@@ -452,27 +452,27 @@ TEST_F(BadInput, BasisKindsTakeTheirOwnKeys) {
   EXPECT_NE(slurp(dir_ / "m.json").find("\"ritz_derivatives\""), std::string::npos);
   write("s.toml", replaced(ritz, "size = 4", "size = 10"));
   expect_error("precompute s.toml -o m.json",
-               {"s.toml:19: basis.size = 10: more than the 9 vectors that ritz_vectors = 3 with "
+               {"s.toml:18: basis.size = 10: more than the 9 vectors that ritz_vectors = 3 with "
                 "modal derivatives provides"});
   write("s.toml", ritz + "linear_modes = 3\n");
   expect_error("precompute s.toml -o m.json",
-               {"s.toml:20: basis.linear_modes: only for kind = \"modes\" (this basis is "
+               {"s.toml:19: basis.linear_modes: only for kind = \"modes\" (this basis is "
                 "\"ritz\"); the Ritz vectors' count is basis.ritz_vectors"});
   write("s.toml", ritz + "load_vectors = true\n");
   expect_error("precompute s.toml -o m.json",
-               {"s.toml:20: basis.load_vectors: Ritz vectors start from the loads' static "
+               {"s.toml:19: basis.load_vectors: Ritz vectors start from the loads' static "
                 "responses already"});
   write("s.toml", beam_scene() + "ritz_vectors = 4\n");
   expect_error("precompute s.toml -o m.json",
-               {"s.toml:19: basis.ritz_vectors: only for kind = \"ritz\""});
+               {"s.toml:18: basis.ritz_vectors: only for kind = \"ritz\""});
   write("s.toml", beam_scene() + "training_scene = \"t.toml\"\n");
   expect_error("precompute s.toml -o m.json",
-               {"s.toml:19: basis.training_scene: only for kind = \"pod\""});
+               {"s.toml:18: basis.training_scene: only for kind = \"pod\""});
   write("s.toml", replaced(beam_scene(), "linear_modes = 3", "kind = \"pod\""));
   expect_error("precompute s.toml -o m.json",
-               {"s.toml:17: basis.kind = \"pod\" needs basis.training_scene"});
+               {"s.toml:16: basis.kind = \"pod\" needs basis.training_scene"});
   write("s.toml", replaced(beam_scene(), "linear_modes = 3", "kind = \"lanczos\""));
-  expect_error("precompute s.toml -o m.json", {"s.toml:17", "lanczos"});
+  expect_error("precompute s.toml -o m.json", {"s.toml:16: basis.kind = \"lanczos\": expected one of: modes, ritz, pod"});
 }
 
 // POD from a training scene: on the same mesh it precomputes; a training scene on another mesh,

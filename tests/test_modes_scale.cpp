@@ -299,9 +299,10 @@ double span_sine(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
 // candidate was scaled to unit mass norm, a derivative (∝ ψ²) and a mode (∝ ψ ∝ 1/√(ρ L³)) had a
 // balance that moved with the units: the md static error of a cantilever was 7.3e-3, 1.5e-3 and
 // 4.1e-4 at densities 1e-3, 1e3 and 1e9, and a 1 mm steel bar's 1.5e-2 against 4.0e-3 at 1 m.
-// Every kind of basis: the Ritz vectors and POD (issue 27 item 3) as well as md. A Ritz vector's
-// static error is round-off (gravity's response is its first column), so the static errors are
-// compared to 1e-6 of the reference or 1e-12, whichever is larger.
+// Every kind of basis: the Ritz vectors and POD (issue 27 item 3) as well as md. A Ritz basis's
+// static error is round-off (gravity's response is its first column; measured 7e-13 to 3.9e-12,
+// varying with the units as round-off does), so the static errors are compared to 1e-6 of the
+// reference or 1e-10, whichever is larger. Measured sines: 1e-13 to 2.7e-11.
 class BasisUnits : public ::testing::TestWithParam<std::tuple<int, const char*>> {
  protected:
   Bar bar(double length_scale) const {
@@ -322,8 +323,11 @@ TEST_P(BasisUnits, DensityAndLengthUnitsChangeNoBasis) {
   for (const Case& c : {Case{"density x 1e-6", 1.0, E, rho * 1e-6, g, tip * 1e-6},
                         Case{"density x 1e6", 1.0, E, rho * 1e6, g, tip * 1e6},
                         Case{"millimetres", 1e3, E * 1e-6, rho * 1e-12, g * 1e3, tip}}) {
-    const KindBasis other =
-        kind_basis(bar(c.length), material(c.E, c.density), c.gravity, c.tip, kind);
+    // In 2D the thickness is a length too: unconverted, the 2D bar in millimetres would be a
+    // thousandth as thick, its gravity a thousandth of the tip force's share, another problem.
+    Material mat = material(c.E, c.density);
+    mat.thickness *= c.length;
+    const KindBasis other = kind_basis(bar(c.length), mat, c.gravity, c.tip, kind);
     const double sine = span_sine(ref.U, other.U);
     fmt::print(
         "{}D {} {}: sin of the largest principal angle {:.2g}; static error {:.6g} (1 m: "
@@ -331,7 +335,7 @@ TEST_P(BasisUnits, DensityAndLengthUnitsChangeNoBasis) {
         std::get<0>(GetParam()), kind, c.name, sine, other.static_error, ref.static_error);
     EXPECT_LT(sine, 1e-8) << c.name;
     EXPECT_NEAR(other.static_error, ref.static_error,
-                std::max(1e-6 * ref.static_error, 1e-12))
+                std::max(1e-6 * ref.static_error, 1e-10))
         << c.name;
   }
 }

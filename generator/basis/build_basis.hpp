@@ -24,7 +24,7 @@ struct BasisOptions {
   std::shared_ptr<const Eigen::MatrixXd> snapshots;
 };
 
-Basis build_basis(const Problem& problem, const BasisOptions& options = {});
+Basis build_basis(const Problem& problem, const BasisOptions& options = BasisOptions());
 
 // Barbič-James weighting before mass-PCA: mode i by λ_1/λ_i, derivative (i, j) by λ_1²/(λ_i λ_j),
 // so that low-frequency content dominates the principal directions. Every candidate has unit mass
