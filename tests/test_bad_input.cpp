@@ -446,7 +446,8 @@ TEST_F(BadInput, BasisSizesBeyondTheModel) {
 // Each kind's keys: a key of another kind is refused at its line, and each kind's size bound and
 // required key named. The beam scene's [basis] is at line 15, its first key at 16.
 TEST_F(BadInput, BasisKindsTakeTheirOwnKeys) {
-  const std::string ritz = replaced(beam_scene(), "linear_modes = 3", "kind = \"ritz\"\nritz_vectors = 3");
+  const std::string ritz =
+      replaced(beam_scene(), "linear_modes = 3", "kind = \"ritz\"\nritz_vectors = 3");
   write("s.toml", ritz);
   expect_ok("precompute s.toml -o m.json --quiet");
   EXPECT_NE(slurp(dir_ / "m.json").find("\"ritz_derivatives\""), std::string::npos);
@@ -472,7 +473,8 @@ TEST_F(BadInput, BasisKindsTakeTheirOwnKeys) {
   expect_error("precompute s.toml -o m.json",
                {"s.toml:16: basis.kind = \"pod\" needs basis.training_scene"});
   write("s.toml", replaced(beam_scene(), "linear_modes = 3", "kind = \"lanczos\""));
-  expect_error("precompute s.toml -o m.json", {"s.toml:16: basis.kind = \"lanczos\": expected one of: modes, ritz, pod"});
+  expect_error("precompute s.toml -o m.json",
+               {"s.toml:16: basis.kind = \"lanczos\": expected one of: modes, ritz, pod"});
 }
 
 // POD from a training scene: on the same mesh it precomputes; a training scene on another mesh,

@@ -4,8 +4,6 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include <Eigen/QR>
-#include <Eigen/SVD>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -16,6 +14,7 @@
 #include "common/error.hpp"
 #include "fem_test_util.hpp"
 #include "reduced_test_util.hpp"
+#include "span_test_util.hpp"
 
 namespace stvkc {
 namespace {
@@ -27,16 +26,7 @@ SparseMatrix diagonal(const Eigen::VectorXd& d) {
   return A;
 }
 
-// sin of the largest principal angle between the column spaces of A and B (Euclidean), from the
-// part of B's orthonormal basis outside A's: accurate to round-off.
-double span_sine(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
-  const auto orth = [](const Eigen::MatrixXd& X) {
-    return Eigen::MatrixXd(Eigen::HouseholderQR<Eigen::MatrixXd>(X).householderQ() *
-                           Eigen::MatrixXd::Identity(X.rows(), X.cols()));
-  };
-  const Eigen::MatrixXd QA = orth(A), QB = orth(B);
-  return Eigen::JacobiSVD<Eigen::MatrixXd>(QB - QA * (QA.transpose() * QB)).singularValues()(0);
-}
+using testing::span_sine;
 
 std::string error_of(const std::function<void()>& f) {
   try {
@@ -147,13 +137,11 @@ TEST(Pod, SnapshotsInAKnownPlaneGiveThatPlane) {
   EXPECT_LT((b.U.transpose() * (M * b.U) - Eigen::Matrix2d::Identity()).norm(), 1e-12);
   const Problem three = beam("pod", 3, false, 1);
   const std::string e = error_of([&] { build_basis(three, o); });
-  EXPECT_NE(e.find("only 2 of the 30 vectors are independent in the mass norm"),
-            std::string::npos)
+  EXPECT_NE(e.find("only 2 of the 30 vectors are independent in the mass norm"), std::string::npos)
       << e;
   // Without snapshots (a caller that did not run the training scene) it says so.
   const std::string none = error_of([&] { build_basis(p, BasisOptions{false}); });
-  EXPECT_NE(none.find("a POD basis needs the training run's snapshots"), std::string::npos)
-      << none;
+  EXPECT_NE(none.find("a POD basis needs the training run's snapshots"), std::string::npos) << none;
 }
 
 // The POD directions are ordered by captured mass-norm energy: the first column is the

@@ -22,6 +22,7 @@
 #include "fem/stvk_fem.hpp"
 #include "fem_test_util.hpp"
 #include "mesh/mesh_io.hpp"
+#include "span_test_util.hpp"
 
 namespace stvkc {
 namespace {
@@ -258,7 +259,8 @@ KindBasis kind_basis(const Bar& bar, const Material& mat, double gravity, double
       b.U = mass_pca(weighted_modes_and_derivatives(R, lambda, D, M), M, kUnitBasisSize, "basis");
     } else {
       // Linear Newmark (trapezoidal) from rest under the sudden loads, 60 steps.
-      const double dt = 2 * std::numbers::pi / std::sqrt(linear_modes(K0, M, 1, &ldlt).eigenvalues[0]) / 40;
+      const double dt =
+          2 * std::numbers::pi / std::sqrt(linear_modes(K0, M, 1, &ldlt).eigenvalues[0]) / 40;
       const SparseMatrix K_eff = K0 + (4 / (dt * dt)) * M;
       const SparseLdlt step(K_eff), mass(M);
       const Eigen::VectorXd f = F.rowwise().sum();
@@ -282,18 +284,7 @@ KindBasis kind_basis(const Bar& bar, const Material& mat, double gravity, double
   return b;
 }
 
-// sin of the largest principal angle between the column spaces of A and B (Euclidean), as the
-// norm of B's orthonormal basis less its projection on A's: accurate to round-off, where
-// sqrt(1 − cos²) cannot resolve an angle below about 1e-8.
-double span_sine(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
-  const auto orth = [](const Eigen::MatrixXd& X) {
-    return Eigen::MatrixXd(Eigen::HouseholderQR<Eigen::MatrixXd>(X).householderQ() *
-                           Eigen::MatrixXd::Identity(X.rows(), X.cols()));
-  };
-  const Eigen::MatrixXd QA = orth(A), QB = orth(B);
-  const Eigen::MatrixXd rest = QB - QA * (QA.transpose() * QB);
-  return Eigen::JacobiSVD<Eigen::MatrixXd>(rest).singularValues()(0);
-}
+using testing::span_sine;
 
 // Issue 27: the basis is the same span whatever the units of mass and length. Before each
 // candidate was scaled to unit mass norm, a derivative (∝ ψ²) and a mode (∝ ψ ∝ 1/√(ρ L³)) had a
@@ -334,8 +325,7 @@ TEST_P(BasisUnits, DensityAndLengthUnitsChangeNoBasis) {
         "{:.6g})\n",
         std::get<0>(GetParam()), kind, c.name, sine, other.static_error, ref.static_error);
     EXPECT_LT(sine, 1e-8) << c.name;
-    EXPECT_NEAR(other.static_error, ref.static_error,
-                std::max(1e-6 * ref.static_error, 1e-10))
+    EXPECT_NEAR(other.static_error, ref.static_error, std::max(1e-6 * ref.static_error, 1e-10))
         << c.name;
   }
 }

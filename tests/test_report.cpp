@@ -133,7 +133,8 @@ TEST(Report, BoundIsAtMostAnyReducedError) {
   EXPECT_GT(b.euclid, 0.1);  // 4 of 20 free DOFs: far from the random trajectory
   for (unsigned seed = 0; seed < 20; ++seed) {
     Eigen::MatrixXd q(4, 20);
-    for (int t = 0; t < 20; ++t) q.col(t) = stvkc::testing::random_vector(4, 1.0, 1000 + 20 * seed + t);
+    for (int t = 0; t < 20; ++t)
+      q.col(t) = stvkc::testing::random_vector(4, 1.0, 1000 + 20 * seed + t);
     const stvkc::TrajectoryErrors e = stvkc::trajectory_errors(U, q, full, s.M);
     EXPECT_LE(b.euclid, e.euclid) << seed;
     EXPECT_LE(b.mass, e.mass) << seed;

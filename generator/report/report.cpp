@@ -251,7 +251,8 @@ ReportResult run_report(const ReportOptions& o) {
       ReducedSimStats rs = simulate_reduced(
           m, [&](int step, double, const Eigen::VectorXd& q) { q_ref.col(step) = q; }, false,
           false);
-      const TrajectoryErrors ref_err = trajectory_errors(m.U, q_ref.leftCols(rs.steps + 1), full, M_all);
+      const TrajectoryErrors ref_err =
+          trajectory_errors(m.U, q_ref.leftCols(rs.steps + 1), full, M_all);
       ReportRow e = g;
       e.method = "reference evaluator";
       e.compile_seconds = kNaN;

@@ -34,7 +34,7 @@ struct ReportRow {
   // full space.
   double bound = std::numeric_limits<double>::quiet_NaN();
   double bound_mass = std::numeric_limits<double>::quiet_NaN();
-  double static_error = 0.0;           // ‖u_s − u_s,full‖ / ‖u_s,full‖
+  double static_error = 0.0;  // ‖u_s − u_s,full‖ / ‖u_s,full‖
   int fallbacks = 0;
   int diverged_at = -1;
   double mean_newton = 0.0;  // Newton iterations per step (the full space's to its tolerance)

@@ -142,7 +142,7 @@ std::vector<fs::path> draw_plots(const ReportResult& res, const fs::path& dir) {
         "set title {} noenhanced\n"
         "set logscale xy\nset xlabel 'time per step (µs, generated solver)'\n"
         "set ylabel 'max_t |u - u_{{full}}| / max_t |u_{{full}}|'\nset grid\n"
-        "set key center right box opaque\nset yrange [:{}]\n"
+        "set key top right box opaque\nset yrange [:{}]\n"
         "set arrow from {},graph 0 to {},graph 1 nohead dashtype 2 lc rgb '#888888'\n"
         "set label 'full space: {:.0f} µs/step' at {},graph 0.05 right offset -1,0 tc rgb "
         "'#555555'\n"
@@ -155,14 +155,16 @@ std::vector<fs::path> draw_plots(const ReportResult& res, const fs::path& dir) {
       body += fmt::format(
           "{}{} index {} using 1:2 with linespoints lw 2 pt 7 lc {} title {} noenhanced",
           i ? ", " : "", gnuplot_quoted("error_vs_time.dat"), i, i + 1,
-                          gnuplot_quoted(basis_title(order[i])));
-    // The bounds in the same colour as their basis (linecolor i + 1 is the default colour of the
-    // i-th line), dashed with open points.
+          gnuplot_quoted(basis_title(order[i])));
+    // The bounds in the same colour as their basis, dashed with open points; one key entry says
+    // so for all of them (a title each doubled the key until it hid the points).
     for (size_t i = 0; i < order.size(); ++i)
-      body += fmt::format(
-          ", {} index {} using 1:2 with linespoints lw 1.5 dt 2 pt 6 lc {} title {} noenhanced",
-          gnuplot_quoted("error_vs_time.dat"), order.size() + i, i + 1,
-          gnuplot_quoted(basis_title(order[i]) + ": best in span(U)"));
+      body += fmt::format(", {} index {} using 1:2 with linespoints lw 1.5 dt 2 pt 6 lc {} notitle",
+                          gnuplot_quoted("error_vs_time.dat"), order.size() + i, i + 1);
+    if (!order.empty())
+      body +=
+          ", NaN with linespoints lw 1.5 dt 2 pt 6 lc rgb '#555555' title 'dashed: best in "
+          "span(U), the bound of the basis of that colour'";
     body += fmt::format("{}{} index {} using 1:2:3 with labels offset 0,1 notitle",
                         order.empty() ? "" : ", ", gnuplot_quoted("error_vs_time.dat"),
                         2 * order.size());

@@ -29,8 +29,10 @@ std::string basis_label(const std::string& b) {
 std::string report_markdown(const ReportResult& res) {
   std::string s = fmt::format(
       "| method | basis | r | precompute s | compile s | step µs | speedup | trajectory error | "
-      "error (mass norm) | best in span(U) | best (mass norm) | static error | Newton/step | fallbacks |\n"
-      "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
+      "error (mass norm) | best in span(U) | best (mass norm) | static error | Newton/step | "
+      "fallbacks |\n"
+      "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | "
+      "---: |\n");
   for (const ReportRow& row : res.rows) {
     s += fmt::format(
         "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {}{} |\n", row.method,
@@ -55,9 +57,9 @@ std::string report_csv(const ReportResult& res) {
   for (const ReportRow& row : res.rows)
     s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", row.method, row.basis, row.r,
                      num(row.precompute_seconds), num(row.compile_seconds), num(row.step_us),
-                     num(row.speedup), num(row.trajectory_error), num(row.trajectory_error_mass), num(row.bound),
-                     num(row.bound_mass),
-                     num(row.static_error), num(row.mean_newton), row.fallbacks, row.diverged_at);
+                     num(row.speedup), num(row.trajectory_error), num(row.trajectory_error_mass),
+                     num(row.bound), num(row.bound_mass), num(row.static_error),
+                     num(row.mean_newton), row.fallbacks, row.diverged_at);
   return s;
 }
 

@@ -22,8 +22,7 @@ Eigen::MatrixXd training_snapshots(const Problem& p, bool progress) {
     fail(
         "{}: basis.training_scene {} is on another mesh ({} vertices, {} elements; this scene: "
         "{}, {}); a POD basis needs the same mesh",
-        scene_name, train, b.num_vertices(), b.num_elements(), a.num_vertices(),
-        a.num_elements());
+        scene_name, train, b.num_vertices(), b.num_elements(), a.num_vertices(), a.num_elements());
   if (p.fem->dofs().free_dofs() != t.fem->dofs().free_dofs())
     fail(
         "{}: basis.training_scene {} constrains other DOFs ({} free; this scene: {}); a POD basis "
@@ -33,13 +32,10 @@ Eigen::MatrixXd training_snapshots(const Problem& p, bool progress) {
   Eigen::MatrixXd X(p.fem->num_free(), steps + 1);
   FullSimOptions fo;
   fo.progress = progress;
-  if (progress)
-    fmt::print(stderr, "basis: POD training run {}, {} steps\n", file.string(), steps);
+  if (progress) fmt::print(stderr, "basis: POD training run {}, {} steps\n", file.string(), steps);
   const FullSimStats stats = simulate_full(
       *t.fem, t.loads, t.scene,
-      [&](int step, double, const Eigen::VectorXd& u) {
-        X.col(step) = t.fem->dofs().restrict(u);
-      },
+      [&](int step, double, const Eigen::VectorXd& u) { X.col(step) = t.fem->dofs().restrict(u); },
       fo);
   return X.leftCols(stats.steps + 1);
 }
