@@ -498,6 +498,11 @@ TEST_F(BadInput, PodTrainingSceneMustMatchTheMesh) {
                 "a POD basis needs the same [[constraints]]"});
   fs::remove(dir_ / "t.toml");
   expect_error("precompute s.toml -o m.json", {"t.toml"});
+  // The report's pod basis is the scene's own training scene; a scene without one is told so
+  // before anything is compiled.
+  write("r.toml", replaced(beam_scene(), "steps = 5", "steps = 10"));
+  expect_error("report r.toml --bases pod --sizes 2 --quiet -o rep",
+               {"r.toml: --bases pod needs basis.training_scene in the scene's [basis] table"});
 }
 
 // ---- a user basis ----------------------------------------------------------------------------

@@ -83,9 +83,9 @@ Scene scene_for_basis(Scene scene, const std::string& basis, int size) {
   const std::optional<std::filesystem::path> training = scene.basis.training_scene;
   scene.basis.kind = "modes";
   scene.basis.training_scene.reset();
-  scene.basis.load_vectors = false;
   if (basis == "ritz" || basis == "ritzd") {
     scene.basis.kind = "ritz";
+    scene.basis.load_vectors = false;  // the Ritz vectors start from the load responses
     scene.basis.modal_derivatives = basis == "ritzd";
     scene.basis.ritz_vectors = basis == "ritzd" ? with_derivatives_for(size) : size;
   } else if (basis == "pod") {
@@ -96,6 +96,7 @@ Scene scene_for_basis(Scene scene, const std::string& basis, int size) {
           scene.file.string());
     scene.basis.kind = "pod";
     scene.basis.modal_derivatives = false;
+    scene.basis.load_vectors = false;
     scene.basis.training_scene = training;
   } else if (basis == "lma") {
     scene.basis.modal_derivatives = false;
