@@ -1,7 +1,9 @@
 #pragma once
-// The reduced basis of a scene, from its [basis] table: linear modes, optionally with modal
-// derivatives, reduced by mass-PCA; or a user basis from a file.
+// The reduced basis of a scene, from its [basis] table: linear modes or load-dependent Ritz
+// vectors, optionally with their modal derivatives, reduced by mass-PCA; POD of a training run's
+// snapshots; or a user basis from a file.
 #include <Eigen/Core>
+#include <memory>
 
 #include "basis/basis_info.hpp"
 #include "common/inputs_read.hpp"
@@ -17,10 +19,14 @@ struct Basis {
 };
 
 struct BasisOptions {
+  explicit BasisOptions(bool show_progress = true) : progress(show_progress) {}
   bool progress = true;
+  // kind "pod": the training run's states, free DOFs × states. The full-space simulator is a
+  // later stage (sim/training_snapshots.hpp runs it), so the caller brings them.
+  std::shared_ptr<const Eigen::MatrixXd> snapshots;
 };
 
-Basis build_basis(const Problem& problem, const BasisOptions& options = {});
+Basis build_basis(const Problem& problem, const BasisOptions& options = BasisOptions());
 
 // Barbič-James weighting before mass-PCA: mode i by λ_1/λ_i, derivative (i, j) by λ_1²/(λ_i λ_j),
 // so that low-frequency content dominates the principal directions. Every candidate has unit mass

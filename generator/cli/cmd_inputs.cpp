@@ -2,7 +2,7 @@
 //
 // It is the list `stvkc precompute` records in provenance.inputs, found the same way: the
 // readers note each file they read (common/inputs_read.hpp), so the scene, its mesh, a TetGen
-// .ele, .veg includes, .bou files and a basis file are listed without a second reading of the
+// .ele, .veg includes, .bou files, a basis file and a POD training scene are listed without a second reading of the
 // scene's rules. The renderer's `--plan` asks for it before there is a model to read it from.
 #include <fmt/format.h>
 
@@ -23,6 +23,9 @@ int cmd_inputs(const InputsArgs& a) {
     o.progress = false;
     build_basis(p, o);
   }
+  // A POD basis's training scene, with its own mesh and constraint files: loading it reads them,
+  // as the training run of the precompute does.
+  if (p.scene.basis.training_scene) load_problem(*p.scene.basis.training_scene);
   for (const InputRecord& f : reading.files()) fmt::print("{}\n", f.path.string());
   return 0;
 }

@@ -15,6 +15,7 @@
 #include "reduced/precompute.hpp"
 #include "reduced/reduced_model.hpp"
 #include "scene/scene_toml.hpp"
+#include "sim/training_snapshots.hpp"
 
 namespace stvkc {
 
@@ -75,6 +76,7 @@ int cmd_precompute(const PrecomputeArgs& a) {
     PrecomputeOptions o;
     o.progress = !a.quiet;
     o.threads = a.threads;
+    add_training_snapshots(p, o);
     PrecomputeTimings t;
     m = precompute(p, o, &t);
     for (const InputRecord& f : m.provenance.inputs)
