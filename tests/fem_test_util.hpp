@@ -35,6 +35,15 @@ inline Mesh grid_mesh(int nx, int ny, double lx, double ly) {
   return m;
 }
 
+// A soft solid (E = 1 MPa, ν = 0.3, 1000 kg/m³) for tests that need some material.
+inline Material soft_material() {
+  Material m;
+  m.youngs_modulus = 1e6;
+  m.poisson_ratio = 0.3;
+  m.density = 1000.0;
+  return m;
+}
+
 // A 2-vector as a dynamic vector. Assigning a fixed Eigen::Vector2d to a VectorXd makes g++ 12
 // warn falsely (-Warray-bounds) under -march=native.
 inline Eigen::VectorXd vec2(double x, double y) {

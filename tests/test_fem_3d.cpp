@@ -24,13 +24,7 @@ Shape::Positions skewed_tetrahedron() {
   return X;
 }
 
-Material material() {
-  Material m;
-  m.youngs_modulus = 1e6;
-  m.poisson_ratio = 0.3;
-  m.density = 1000.0;
-  return m;
-}
+Material material() { return testing::soft_material(); }
 
 TEST(Element3d, ForceAndStiffnessMatchCentralDifferencesOfTheEnergy) {
   const auto g = element_geometry<3>(skewed_tetrahedron(), 1.0);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common/error.hpp"
 #include "fem/problem.hpp"
 #include "fem_test_util.hpp"
 #include "sim/full_newmark.hpp"
@@ -177,8 +178,11 @@ TEST(FullSim, DampedRunSettlesToTheStaticSolution) {
 // The stability matrix's cell E = 1e7, ν = 0.3, dt = 1e-3 under a sudden tip load of level
 // s = 0.5 (P = s E I / (L h/2) = 83 N, 83 kPa on the 0.1 m × 0.01 m face): the clamp's fibres
 // collapse past StVK's softening point, and plain Newton stopped with "did not converge" at step
-// 216 (docs/stability.md before issue 16). With the line search on the incremental potential the
-// run goes on; measured: it completes all 300 steps, some updates shortened.
+// 216 (docs/stability.md before issue 16). With the line search on the incremental potential
+// Newton goes on through the first 215 steps, and converges at step 216 too; but there the
+// energy jumps to 1.43e3 J, 11.6 times the loads' work of 123 J: the reduced steppers' rule,
+// which the full-space reference now judges itself by (issue 29), reports that as divergence
+// rather than handing on a state with energy from nowhere.
 TEST(FullSim, LineSearchCarriesNewtonThroughTheCollapse) {
   Scene s = beam_scene();
   const double inertia = kThickness * kHeight * kHeight * kHeight / 12.0;
@@ -189,10 +193,26 @@ TEST(FullSim, LineSearchCarriesNewtonThroughTheCollapse) {
   const Problem p = make_problem(s);
   FullSimOptions o;
   o.progress = false;
+  int last = 0;
+  try {
+    simulate_full(
+        *p.fem, p.loads, p.scene, [&](int step, double, const auto&) { last = step; }, o);
+    ADD_FAILURE() << "the collapse at step 216 passed the energy check";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("the full-space simulation diverged at step 216"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("above 10 times the budget"), std::string::npos);
+  }
+  EXPECT_EQ(last, 215);
+  // The 215 steps before it are the line search's work (shortened updates among them); by step
+  // 212, 17 of the 80 triangles are inverted, which the run's warning counts.
+  s.integrator.steps = 215;
+  const Problem q = make_problem(s);
   FullSimStats stats;
   EXPECT_NO_THROW(stats = simulate_full(
-                      *p.fem, p.loads, p.scene, [](int, double, const auto&) {}, o));
-  EXPECT_EQ(stats.steps, 300);
+                      *q.fem, q.loads, q.scene, [](int, double, const auto&) {}, o));
+  EXPECT_EQ(stats.steps, 215);
   EXPECT_GT(stats.line_search_steps, 0);
 }
 

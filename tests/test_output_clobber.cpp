@@ -199,6 +199,32 @@ TEST_F(OutputClobber, DivergedReducedRunKeepsTheEarlierTrajectory) {
   expect_no_temporaries();
 }
 
+// The full-space reference judges its own run with the reduced steppers' energy rule: central
+// differences at 5 times the coarse beam's explicit limit (1.93e-4 s) grew to 3e60 m, and
+// gamma = 0.1 to 1.4e32 m, both with exit 0 and the CSV replaced.
+TEST_F(OutputClobber, DivergedFullRunKeepsTheEarlierTrajectory) {
+  scene("explicit.toml", 200, "beta = 0.0\n", 0.001);
+  scene("gamma.toml", 200, "gamma = 0.1\n", 0.001);
+  std::ofstream(dir_ / "t.csv") << "earlier\n";
+  for (const char* command :
+       {"simulate explicit.toml --full --quiet -o t.csv", "simulate gamma.toml --full --quiet -o t.csv"}) {
+    const auto [code, err] = run(command);
+    EXPECT_EQ(code, 1) << command << ": " << err;
+    EXPECT_NE(err.find("the full-space simulation diverged at step"), std::string::npos) << err;
+    EXPECT_NE(err.find("t.csv was not written"), std::string::npos) << err;
+    EXPECT_EQ(slurp(dir_ / "t.csv"), "earlier\n");
+    expect_no_temporaries();
+  }
+  const auto [code, err] = run("simulate explicit.toml --full --quiet -o t.csv");
+  EXPECT_NE(err.find("warning: explicit.toml: dt = 0.001 s is 5 times the explicit limit"),
+            std::string::npos)
+      << err;
+  EXPECT_NE(err.find("of the mesh (120 free DOFs)"), std::string::npos) << err;
+  EXPECT_NE(err.find("stable only below the explicit limit"), std::string::npos) << err;
+  const auto [gcode, gerr] = run("simulate gamma.toml --full --quiet -o t.csv");
+  EXPECT_NE(gerr.find("integrator.gamma = 0.1 is below 1/2"), std::string::npos) << gerr;
+}
+
 // A series into a folder that holds a longer one of the same name: the stale frames go, files
 // of other names stay.
 TEST_F(OutputClobber, VtkFolderKeepsOnlyTheNewSeries) {

@@ -56,7 +56,13 @@ int cmd_simulate(const SimulateArgs& a) {
   if (full) {
     FullSimOptions options;
     options.progress = progress;
-    const FullSimStats s = simulate_full(*p.fem, p.loads, p.scene, on_step, options);
+    FullSimStats s;
+    try {
+      s = simulate_full(*p.fem, p.loads, p.scene, on_step, options);
+    } catch (const Error& e) {
+      // As for a reduced run: a failed run writes nothing, an earlier trajectory stays whole.
+      fail("{}; {} was not written", e.what(), a.out);
+    }
     fmt::print(stderr,
                "simulate (full): {} steps, {} Newton iterations (at most {} in a step), "
                "{:.3f} s, {:.1f} us/step; wrote {}\n",

@@ -4,6 +4,8 @@
 #include "cli/commands.hpp"
 #include "fem/problem.hpp"
 #include "reduced/reduced_model.hpp"
+#include "fem/inverted_elements.hpp"
+#include "sim/inversion_check.hpp"
 #include "sim/load_problem.hpp"
 #include "sim/reduced_simulation.hpp"
 #include "sim/static_solve.hpp"
@@ -31,6 +33,8 @@ int cmd_static(const StaticArgs& a) {
     u = m.U * solve_reduced_static(m);
     fmt::print(stderr, "static (reduced, r = {})\n", m.r);
   }
+  judge_inverted(inverted_elements(*p.fem, u), p.mesh().dim, p.scene.file.string(),
+                 full ? "the static solution" : "the reduced static solution");
   TrajectoryCsv csv(a.out, p.mesh().num_vertices(), p.mesh().dim);
   csv.write(0.0, u);
   csv.commit();

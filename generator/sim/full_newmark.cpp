@@ -1,10 +1,14 @@
 #include "sim/full_newmark.hpp"
 
 #include <Eigen/SparseCholesky>
+#include <stvk/energy_budget.hpp>
 #include <stvk/newmark_coefficients.hpp>
+#include <stvk/settings.hpp>
 
 #include "common/error.hpp"
 #include "common/progress.hpp"
+#include "sim/explicit_limit.hpp"
+#include "sim/inversion_check.hpp"
 
 namespace stvkc {
 
@@ -38,6 +42,21 @@ void check_finite(const Eigen::VectorXd& u, int step, double t) {
         step, t);
 }
 
+// What to change when the energy check fails, from the scheme that made the energy grow.
+std::string divergence_advice(const Integrator& in, double lambda_max) {
+  if (in.beta == 0.0)
+    return fmt::format(
+        "central differences (integrator.beta = 0) are stable only below the explicit limit "
+        "2/omega_max = {:.3g} s of the mesh (dt = {:g} s): lower dt or use beta = 0.25",
+        explicit_limit(lambda_max), in.dt);
+  if (in.gamma < 0.5)
+    return fmt::format(
+        "integrator.gamma = {:g} is below 1/2, where Newmark adds energy every step: use gamma "
+        ">= 0.5",
+        in.gamma);
+  return "reduce dt or the load";
+}
+
 }  // namespace
 
 FullSimStats simulate_full(const Fem& fem, const std::vector<NodalLoad>& loads, const Scene& scene,
@@ -61,6 +80,19 @@ FullSimStats simulate_full(const Fem& fem, const std::vector<NodalLoad>& loads, 
   combine(A, 1.0, M, 0.0, K);
   factorize(solver, A, 0, 0.0);
   a = solver.solve(f_ext(0.0) - R);
+  double lambda_max = 0.0;
+  if (in.beta == 0.0) {
+    lambda_max = largest_eigenvalue(K, M);
+    warn_beyond_explicit_limit(scene.file.string(),
+                               fmt::format("the mesh ({} free DOFs)", n), in.dt, lambda_max);
+  }
+  // The reduced steppers' divergence rule (stvk/energy_budget.hpp): the total energy against the
+  // initial energy plus the loads' work, with the runtime's default factor.
+  const double divergence_factor = stvk::Settings<double>{}.divergence_factor;
+  double budget = std::abs(fem.energy(full(u)));
+  Eigen::VectorXd fe_before = f_ext(0.0);
+  InvertedElements worst;  // the state with the most inverted elements, judged at the end
+  int worst_step = 0;
 
   FullSimStats stats;
   Progress progress("simulate (full)", in.steps, options.progress);
@@ -69,6 +101,7 @@ FullSimStats simulate_full(const Fem& fem, const std::vector<NodalLoad>& loads, 
   for (int step = 1; step <= in.steps; ++step) {
     const double t = step * in.dt;
     const Eigen::VectorXd fe = f_ext(t);
+    const Eigen::VectorXd u_before = u;
     if (in.beta == 0.0) {
       // Central difference: the new position is explicit; (M + γ dt D) a1 = f − R − D ṽ.
       u += in.dt * v + 0.5 * in.dt * in.dt * a;
@@ -182,11 +215,29 @@ FullSimStats simulate_full(const Fem& fem, const std::vector<NodalLoad>& loads, 
       stats.max_relative_residual = std::max(stats.max_relative_residual, rel);
     }
     check_finite(u, step, t);
+    const Eigen::VectorXd du = u - u_before;
+    budget += stvk::load_work<double>(fe_before, fe, du, v, in.dt);
+    fe_before = fe;
+    const double energy = 0.5 * v.dot(M * v) + fem.energy(full(u));
+    if (!stvk::energy_within_budget(energy, budget, divergence_factor))
+      fail(
+          "{}: the full-space simulation diverged at step {} (t = {} s): its energy {:.3g} J is "
+          "above {:g} times the budget of {:.3g} J (the initial energy plus the loads' work); {}",
+          scene.file.string(), step, t, energy, divergence_factor, budget,
+          divergence_advice(in, lambda_max));
+    if (const InvertedElements inverted = inverted_elements(fem, full(u));
+        inverted.count > worst.count) {
+      worst = inverted;
+      worst_step = step;
+    }
     stats.steps = step;
     on_step(step, t, full(u));
     progress.update(step);
   }
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  judge_inverted(worst, fem.dim(), scene.file.string(),
+                 fmt::format("the full-space trajectory at step {} (t = {} s)", worst_step,
+                             worst_step * in.dt));
   return stats;
 }
 

@@ -8,8 +8,8 @@
 
 #include "common/error.hpp"
 #include "common/progress.hpp"
-#include "common/warning.hpp"
 #include "reduced/reference_evaluator.hpp"
+#include "sim/explicit_limit.hpp"
 
 namespace stvkc {
 
@@ -52,10 +52,8 @@ ReducedSimStats run(const ReducedModel& m, Stepper& stepper, const StepCallback&
   return stats;
 }
 
-// Central differences are stable for dt < 2/ω_max, ω_max² the largest eigenvalue of K0 in the
-// model's mass; twice past it the run diverges within a few steps, which the user only saw as a
-// "diverged" error blaming dt at the end. Legal (the user may want to see it), so a warning.
-void warn_beyond_explicit_limit(const ReducedModel& m) {
+// The reduced model's ω_max² from its dense K0 and mass (sim/explicit_limit.hpp has the rule).
+void warn_beyond_reduced_limit(const ReducedModel& m) {
   double lambda_max = 0.0;
   if (m.mass_identity) {
     lambda_max = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m.K0, Eigen::EigenvaluesOnly)
@@ -67,15 +65,9 @@ void warn_beyond_explicit_limit(const ReducedModel& m) {
             .eigenvalues()
             .maxCoeff();
   }
-  if (!(lambda_max > 0)) return;
-  const double limit = 2.0 / std::sqrt(lambda_max), dt = m.integrator.dt;
-  if (dt > 2.0 * limit)
-    warn(
-        "{}: dt = {:g} s is {:.0f} times the explicit limit 2/omega_max = {:.3g} s of the reduced "
-        "model (r = {}); central differences (integrator.beta = 0) will diverge: lower dt below "
-        "{:.3g} s or use beta = 0.25",
-        m.provenance.scene.empty() ? m.name : m.provenance.scene, dt, dt / limit, limit, m.r,
-        limit);
+  warn_beyond_explicit_limit(m.provenance.scene.empty() ? m.name : m.provenance.scene,
+                             fmt::format("the reduced model (r = {})", m.r), m.integrator.dt,
+                             lambda_max);
 }
 
 }  // namespace
@@ -84,7 +76,7 @@ ReducedSimStats simulate_reduced(const ReducedModel& m, const StepCallback& on_s
                                  bool reconstruct, bool progress) {
   const ReferenceModel model(&m);
   if (m.integrator.beta == 0.0) {
-    warn_beyond_explicit_limit(m);
+    warn_beyond_reduced_limit(m);
     stvk::CentralDifferenceStepper<ReferenceModel> stepper(model);
     return run(m, stepper, on_step, reconstruct, progress);
   }

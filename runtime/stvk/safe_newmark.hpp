@@ -230,7 +230,7 @@ class SafeNewmarkStepper : public detail::StepperState<Model> {
     // step's work in it.
     const Scalar budget = this->budget_ + this->work(load0_, y, potential_.h());
     this->energy_ = W_ + this->kinetic();
-    if (!(this->energy_ <= s.energy_tolerance * budget + Scalar(1e-30))) return false;
+    if (!energy_within_budget(this->energy_, budget, s.energy_tolerance)) return false;
     this->budget_ = budget;
     this->time_ += potential_.h();
     cached_ = true;

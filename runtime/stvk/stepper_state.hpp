@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "stvk/energy_budget.hpp"
 #include "stvk/model_contract.hpp"
 #include "stvk/settings.hpp"
 #include "stvk/status.hpp"
@@ -148,21 +149,15 @@ class StepperState {
   // Energy check of the state just evaluated (energy W at q_ from the force evaluation).
   bool energy_ok(Scalar W) {
     energy_ = W + kinetic();
-    if (!std::isfinite(energy_)) return false;
-    const Scalar floor = Scalar(1e-30);
-    return energy_ <= settings_.divergence_factor * budget_ + floor;
+    return energy_within_budget(energy_, budget_, settings_.divergence_factor);
   }
 
-  // The loads' work over a step, added to the budget in absolute value: the trapezoidal work over
-  // the displacement, or the power at the new velocity over the step where that is larger (a load
-  // applied at rest has moved nothing yet after one explicit step but has given it speed).
+  // The loads' work over a step (stvk/energy_budget.hpp), added to the budget.
   void add_work(const Vector& load_before, const Vector& dq) {
     budget_ += work(load_before, dq, settings_.dt);
   }
   Scalar work(const Vector& load_before, const Vector& dq, Scalar dt) const {
-    const Scalar trapezoid = std::abs(Scalar(0.5) * (load_before + load_).dot(dq));
-    const Scalar power = std::abs(load_.dot(v_)) * dt;
-    return trapezoid > power ? trapezoid : power;
+    return load_work<Scalar>(load_before, load_, dq, v_, dt);
   }
 
   Model model_;
