@@ -155,6 +155,26 @@ TEST(BatchStepper, AFaultInOneInstanceLeavesTheOthersUntouched) {
   for (int k = 0; k < Model::r; ++k) EXPECT_TRUE(std::isfinite(faulty[3].q()[k]));
 }
 
+// An instance index outside the batch is refused, as point_force refuses a vertex outside the
+// mesh: set_user_force(7, …) on N = 4 used to write past the steppers' heap block. Nothing
+// moves: the batch steps as one that was never given the force.
+TEST(BatchStepper, AnInstanceOutsideTheBatchIsRefused) {
+  using Model = stvk::models::cantilever::Model;
+  constexpr int N = 4;
+  const auto forces = user_forces<Model>(1);
+  stvk::BatchStepper<Model, N> refused, untouched;
+  EXPECT_FALSE(refused.set_user_force(7, forces[0].data()));
+  EXPECT_FALSE(refused.set_user_force(N, forces[0].data()));
+  EXPECT_FALSE(refused.set_user_force(-1, forces[0].data()));
+  EXPECT_TRUE(refused.set_user_force(N - 1, nullptr));
+  for (int n = 0; n < 5; ++n) {
+    refused.step();
+    untouched.step();
+  }
+  for (int i = 0; i < N; ++i)
+    EXPECT_TRUE(same_bits(refused[i].q(), untouched[i].q(), Model::r)) << "instance " << i;
+}
+
 // The table kernel's batch evaluation gives each q the bits of the single call, whatever the
 // other q of the batch are (a NaN among them included).
 template <class Model>

@@ -65,18 +65,28 @@ TEST(Report, ThresholdSentencesReadRight) {
             "- pca: within 5% trajectory error from r = 30; 1% not reached at any r up to 30\n");
 }
 
-TEST(Report, SmallSceneTableIsCompleteFiniteAndConsistent) {
-  const fs::path dir = test_temp_path("stvkc_test_report");
+// A fresh folder `name` with scene.toml: the coarse beam clamped at x = 0 with `loads`, `steps`
+// steps of 2 ms.
+fs::path beam_report_scene(const std::string& name, const std::string& loads, int steps) {
+  const fs::path dir = test_temp_path(name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "scene.toml")
       << "name = \"small_beam\"\n[mesh]\nfile = \"" STVKC_SOURCE_DIR
          "/examples/cantilever/refine/beam_20x2.msh\"\n"
          "[material]\nyoungs_modulus = 1.0e7\npoisson_ratio = 0.3\ndensity = 1000.0\n"
-         "thickness = 0.01\n[[constraints]]\ngroup = \"clamp\"\n[[loads]]\nkind = \"gravity\"\n"
-         "acceleration = [0.0, -9.81]\n[[loads]]\nkind = \"traction\"\ngroup = \"tip\"\n"
-         "traction = [0.0, -2000.0]\nend = 0.1\n[integrator]\ndt = 0.002\nsteps = 150\n"
-         "[basis]\nlinear_modes = 4\nsize = 8\n";
+         "thickness = 0.01\n[[constraints]]\ngroup = \"clamp\"\n"
+      << loads << "[integrator]\ndt = 0.002\nsteps = " << steps
+      << "\n[basis]\nlinear_modes = 4\nsize = 8\n";
+  return dir;
+}
+
+TEST(Report, SmallSceneTableIsCompleteFiniteAndConsistent) {
+  const fs::path dir = beam_report_scene(
+      "stvkc_test_report",
+      "[[loads]]\nkind = \"gravity\"\nacceleration = [0.0, -9.81]\n[[loads]]\nkind = "
+      "\"traction\"\ngroup = \"tip\"\ntraction = [0.0, -2000.0]\nend = 0.1\n",
+      150);
   // Run as the README's demo is typed: from a working directory of its own, with a relative -o
   // (here with a space, a quote and non-ASCII letters in it); gnuplot once failed on exactly that.
   fs::create_directories(dir / "work");
@@ -125,6 +135,35 @@ TEST(Report, SmallSceneTableIsCompleteFiniteAndConsistent) {
   for (const char* f : {"report.md", "error_vs_time.png", "error_vs_time.svg", "tracked_vertex.png",
                         "tracked_vertex.svg", "animation.gif"})
     EXPECT_GT(fs::file_size(out / f), 100u) << f;
+  fs::remove_all(dir);
+}
+
+// A static solve that fails (here a compressive tip load past buckling: "Newton fails to
+// converge past 0.19 of the load") leaves the static error column empty with the reason; it used
+// to kill the whole report. The trajectory columns are still filled: the load acts for one step.
+TEST(Report, AFailingStaticSolveEmptiesItsColumn) {
+  const fs::path dir = beam_report_scene(
+      "stvkc_test_report_static",
+      "[[loads]]\nkind = \"traction\"\ngroup = \"tip\"\ntraction = [-1.0e7, 0.0]\nend = 0.002\n",
+      20);
+  const std::string cmd = std::string(STVKC_BINARY_DIR "/stvkc report ") +
+                          (dir / "scene.toml").string() + " --sizes 2 --bases lma --no-plots -o " +
+                          (dir / "out").string() + " --quiet --projection-steps 10 > " +
+                          (dir / "stdout.txt").string() + " 2> " + (dir / "stderr.txt").string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << std::ifstream(dir / "stderr.txt").rdbuf();
+  std::stringstream md, err;
+  md << std::ifstream(dir / "out" / "report.md").rdbuf();
+  err << std::ifstream(dir / "stderr.txt").rdbuf();
+  EXPECT_NE(md.str().find("The static error column is empty: the full-space static solve failed: "
+                          "static solve: Newton fails to converge past"),
+            std::string::npos)
+      << md.str();
+  EXPECT_NE(err.str().find("the report leaves the static error column empty"), std::string::npos)
+      << err.str();
+  const auto rows = read_csv(dir / "out" / "report.csv");
+  ASSERT_EQ(rows.size(), 1u + 3);
+  for (const auto& row : rows) EXPECT_EQ(row.at("static_error"), "") << row.at("method");
+  EXPECT_TRUE(std::isfinite(num(rows[1], "trajectory_error")));
   fs::remove_all(dir);
 }
 

@@ -33,7 +33,14 @@ int cmd_report(const ReportArgs& a) {
   if (const auto dup = std::adjacent_find(o.sizes.begin(), o.sizes.end()); dup != o.sizes.end())
     warn("report --sizes lists {} more than once; each size is compared once", *dup);
   o.sizes.erase(std::unique(o.sizes.begin(), o.sizes.end()), o.sizes.end());
-  o.bases = a.bases;
+  // A basis given twice would be precomputed, compiled and run twice for the same rows.
+  o.bases.clear();
+  for (const std::string& b : a.bases) {
+    if (std::find(o.bases.begin(), o.bases.end(), b) == o.bases.end())
+      o.bases.push_back(b);
+    else
+      warn("report --bases lists {} more than once; each basis is compared once", b);
+  }
   o.projection_steps = a.projection_steps;
   o.progress = !a.quiet;
   const std::string stem = o.scene.parent_path().filename().string();

@@ -24,6 +24,7 @@
 #include "common/input_file.hpp"
 #include "common/pairs.hpp"
 #include "common/sha256.hpp"
+#include "model/model_physics_check.hpp"
 #include "scene/scene.hpp"
 #include "schema/settings.hpp"
 
@@ -621,6 +622,7 @@ ReducedModel read_model(const std::filesystem::path& header) {
         (k > 0 && m.fixed_dofs[k] <= m.fixed_dofs[k - 1]))
       fail("{}: array 'fixed_dofs' has DOF {} at {}, out of range (0 to {}) or not ascending", file,
            m.fixed_dofs[k], k, m.dim * nv - 1);
+  check_model_physics(m, file);
   return m;
 }
 

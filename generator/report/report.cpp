@@ -11,13 +11,17 @@
 #include <stvk/safe_newmark.hpp>
 
 #include "common/error.hpp"
+#include "common/warning.hpp"
+#include "fem/inverted_elements.hpp"
 #include "fem/problem.hpp"
+#include "reduced/coefficients.hpp"
 #include "reduced/precompute.hpp"
 #include "reduced/projected_model.hpp"
 #include "reduced/reference_evaluator.hpp"
 #include "report/compiled_solver.hpp"
 #include "scene/scene_toml.hpp"
 #include "sim/full_newmark.hpp"
+#include "sim/inversion_check.hpp"
 #include "sim/reduced_simulation.hpp"
 #include "sim/static_solve.hpp"
 
@@ -122,11 +126,20 @@ ReportResult run_report(const ReportOptions& o) {
   if (o.sizes.empty()) fail("report: --sizes is empty");
   const Scene scene = read_scene(o.scene);
   const int max_r = *std::max_element(o.sizes.begin(), o.sizes.end());
-  const Problem full_problem = make_problem(scene);
-  const Fem& fem = *full_problem.fem;
-  const SparseMatrix M_all = fem.mass_all_dofs();
   const int steps = scene.integrator.steps;
   if (steps < 10) fail("{}: the report needs integrator.steps >= 10", o.scene.string());
+  const Problem full_problem = make_problem(scene);
+  const Fem& fem = *full_problem.fem;
+  // Before the full-space reference, which can take minutes: a size the mesh cannot hold, or
+  // whose tables cannot fit, named by the option the user wrote.
+  if (max_r > fem.num_free())
+    fail(
+        "{}: report --sizes {} asks for more basis vectors than the {} free DOFs of the mesh; "
+        "use sizes up to {}",
+        o.scene.string(), max_r, fem.num_free(), fem.num_free());
+  check_coefficient_memory(max_r, fem.mesh().num_dofs(),
+                           fmt::format("{}: report --sizes {}", o.scene.string(), max_r));
+  const SparseMatrix M_all = fem.mass_all_dofs();
 
   ReportResult res;
   res.scene_name = scene.name;
@@ -147,14 +160,26 @@ ReportResult run_report(const ReportOptions& o) {
   StaticOptions so;
   so.progress = false;
   so.tolerance = scene.integrator.tolerance;
-  const Eigen::VectorXd static_full =
-      solve_static(fem, external_force(full_problem.loads, 0.0, fem.mesh().num_dofs()), so).u;
+  // A static solve that fails (a load past buckling) empties its column, with the reason; the
+  // trajectories are still worth comparing.
+  Eigen::VectorXd static_full;
+  try {
+    static_full =
+        solve_static(fem, external_force(full_problem.loads, 0.0, fem.mesh().num_dofs()), so).u;
+    judge_inverted(inverted_elements(fem, static_full), fem.dim(), o.scene.string(),
+                   "the full-space static solution");
+  } catch (const Error& e) {
+    res.static_failure = fmt::format("the full-space static solve failed: {}", e.what());
+    warn("{}: {}; the report leaves the static error column empty", o.scene.string(),
+         res.static_failure);
+  }
   ReportRow full_row;
   full_row.method = "full space";
   full_row.r = fem.num_free();
   full_row.precompute_seconds = full_row.compile_seconds = kNaN;
   full_row.step_us = full_step_us;
   full_row.speedup = 1.0;
+  if (static_full.size() == 0) full_row.static_error = kNaN;
   full_row.mean_newton =
       static_cast<double>(fs_stats.newton_iterations) / std::max(1, fs_stats.steps);
   res.rows.push_back(full_row);
@@ -214,9 +239,16 @@ ReportResult run_report(const ReportOptions& o) {
       const int r = sizes[k];
       const ReducedModel& m = models[k];
       const CompiledSolver& solver = solvers[k];
-      const Eigen::VectorXd static_red = m.U * solve_reduced_static(m);
-      const double static_err =
-          (static_red - static_full).norm() / std::max(static_full.norm(), 1e-300);
+      double static_err = kNaN;
+      if (static_full.size() > 0) {
+        try {
+          const Eigen::VectorXd static_red = m.U * solve_reduced_static(m);
+          static_err = (static_red - static_full).norm() / std::max(static_full.norm(), 1e-300);
+        } catch (const Error& e) {
+          warn("{}: basis {}, r = {}: {}; its static error is left empty", o.scene.string(),
+               basis, r, e.what());
+        }
+      }
 
       note(o.progress, fmt::format("basis {}, r = {}: run", basis, r));
       const SolverRun run = run_solver(solver, r, steps);

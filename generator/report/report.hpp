@@ -54,6 +54,9 @@ struct ReportResult {
   std::vector<int> frame_steps;
   std::vector<Eigen::VectorXd> frames_full, frames_reduced;
   std::string reduced_label;
+  // Why the static error column is empty: the full-space static solve's error, when it failed
+  // (the trajectories are still compared).
+  std::string static_failure;
 };
 
 ReportResult run_report(const ReportOptions& options);

@@ -39,10 +39,14 @@ std::string report_markdown(const ReportResult& res) {
         cell(row.speedup, "{:.3g}×"),
         row.method == "full space" ? "0 (reference)" : cell(row.trajectory_error, "{:.2e}"),
         row.method == "full space" ? "0" : cell(row.trajectory_error_mass, "{:.2e}"),
-        row.method == "full space" ? "0" : cell(row.static_error, "{:.2e}"),
+        row.method == "full space" && res.static_failure.empty()
+            ? "0"
+            : cell(row.static_error, "{:.2e}"),
         cell(row.mean_newton, "{:.3g}"), row.fallbacks,
         row.diverged_at >= 0 ? fmt::format(" (diverged at step {})", row.diverged_at) : "");
   }
+  if (!res.static_failure.empty())
+    s += fmt::format("\nThe static error column is empty: {}\n", res.static_failure);
   return s;
 }
 

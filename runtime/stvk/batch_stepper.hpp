@@ -72,8 +72,14 @@ class BatchStepper {
   Stepper& operator[](int i) { return steppers_[i]; }
   const Stepper& operator[](int i) const { return steppers_[i]; }
 
-  // Instance i's extra reduced force from the app (r values, or null for none).
-  void set_user_force(int i, const Scalar* fq) { steppers_[i].set_user_force(fq); }
+  // Instance i's extra reduced force from the app (r values, or null for none). False, with no
+  // instance touched, when i is outside [0, N), as point_force refuses a vertex outside the mesh
+  // (it used to write past the batch's heap block).
+  bool set_user_force(int i, const Scalar* fq) {
+    if (i < 0 || i >= N) return false;
+    steppers_[i].set_user_force(fq);
+    return true;
+  }
 
   // One dt for every instance. Returns the number of instances whose step returned ok; status(i)
   // says what instance i's did.

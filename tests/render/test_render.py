@@ -135,6 +135,45 @@ class ModelFileChecks(Fixture):
             f.write(b"\x01")
         self.assertRefused(p, "SHA-256", "stvkc precompute")
 
+    def edit_payload(self, path, array, index, fmt, value):
+        """A payload edited and re-sealed (its SHA-256 and header_sha256 updated): entry index
+        of array set to value, so the checks of the model's physics run."""
+        import hashlib
+        with open(path) as f:
+            h = json.load(f)
+        a = h["payload"]["arrays"][array]
+        binary = path[:-5] + ".bin"
+        with open(binary, "r+b") as f:
+            f.seek(a["offset"] + index * struct.calcsize(fmt))
+            f.write(struct.pack(fmt, value))
+        with open(binary, "rb") as f:
+            h["payload"]["sha256"] = hashlib.sha256(f.read()).hexdigest()
+        with open(path, "wb") as f:
+            f.write(model_file.seal_header(json.dumps(h, indent=2).encode()))
+        return h
+
+    def test_resealed_payload_with_wrong_physics(self):
+        """The three checks the C++ reader makes too (generator/model/model_physics_check.cpp):
+        they passed every digest once the payload was re-sealed."""
+        p = self.make()
+        h = self.edit_payload(p, "U", 0, "<d", 0.5)  # DOF 0 is fixed: the strip's corner
+        self.assertRefused(p, "array 'U' has the non-zero entry 0.5 at fixed DOF 0",
+                           "a clamped vertex would move")
+        p = self.make()
+        r = h["r"]
+        for i in range(r * r):
+            self.edit_payload(p, "K0", i, "<d", 0.0)
+        self.assertRefused(p, "K0(0, 0) = 0.0 is not positive", "all-zero")
+        p = self.make()
+        with open(p) as f:
+            h = json.load(f)
+        with open(p[:-5] + ".bin", "rb") as f:
+            f.seek(h["payload"]["arrays"]["elements"]["offset"])
+            first = struct.unpack("<3i", f.read(12))
+        for k, v in enumerate(first):
+            self.edit_payload(p, "elements", 3 + k, "<i", v)
+        self.assertRefused(p, "elements 0 and 1 have the same vertices")
+
     def test_truncated_payload(self):
         p = self.make()
         with open(p[:-5] + ".bin", "r+b") as f:

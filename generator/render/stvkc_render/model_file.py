@@ -425,6 +425,7 @@ def load(path):
         if not 0 <= v < n or (k > 0 and v <= fixed[k - 1]):
             _fail(path, f"array 'fixed_dofs' has DOF {v} at {k}, out of range (0 to {n - 1}) or "
                         f"not ascending")
+    _check_physics(path, dim, r, K0, U, elements, fixed)
 
     model = Model(path=path, name=name, dim=dim, r=r, scene=scene, mass_identity=mass_identity,
                   damping_mass=damping_mass, damping_stiffness=damping_stiffness, dt=dt,
@@ -437,6 +438,31 @@ def load(path):
     if embed_mesh:
         model.U, model.rest_positions, model.elements = U, rest_positions, elements
     return model
+
+
+def _check_physics(path, dim, r, K0, U, elements, fixed):
+    """The checks of generator/model/model_physics_check.cpp, for a payload edited and re-sealed:
+    zero basis rows on the fixed DOFs, a positive K0 diagonal, no element listed twice."""
+    for d in fixed:
+        for k in range(r):
+            if U[d * r + k] != 0.0:
+                _fail(path, f"array 'U' has the non-zero entry {U[d * r + k]!r} at fixed DOF {d} "
+                            f"(vertex {d // dim}, component {d % dim}), basis vector {k}: a "
+                            f"clamped vertex would move; regenerate the model")
+    for i in range(r):
+        if not K0[i * r + i] > 0.0:
+            _fail(path, f"K0({i}, {i}) = {K0[i * r + i]!r} is not positive: basis vector {i} "
+                        f"would store no strain energy (an all-zero or hand-edited K0); "
+                        f"regenerate the model")
+    seen = {}
+    per = dim + 1
+    for e in range(len(elements) // per):
+        key = tuple(sorted(elements[e * per:(e + 1) * per]))
+        if key in seen:
+            _fail(path, f"elements {seen[key]} and {e} have the same vertices "
+                        f"({', '.join(map(str, key))}): each element is listed once; regenerate "
+                        f"the model")
+        seen[key] = e
 
 
 def plain_file_name(file):
