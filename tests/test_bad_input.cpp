@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -271,7 +273,76 @@ TEST_F(BadInput, MaterialBeyondDoublePrecision) {
     expect_error(command, {"s.toml: the material's numbers overflow or underflow double precision",
                            "youngs_modulus = 1e+300"});
   write("s.toml", beam_scene(kBeam.string(), "", replaced(base, "1000.0", "1e-320")));
-  expect_error("simulate s.toml --reduced -o t.csv", {"a zero mass", "density = 1e-320"});
+  expect_error("simulate s.toml --reduced -o t.csv",
+               {"the mass diagonal spans [0, ", "density = 1e-320"});
+  // Finite but past what the solvers can square: E = 1e-300 ended as "only 0 of the 9 vectors
+  // are independent" (precompute) or a Newton failure blaming the load (static); density =
+  // 1e300 the same, and a "not finite" state blaming dt (simulate).
+  write("s.toml", beam_scene(kBeam.string(), "", replaced(base, "1.0e6", "1e-300")));
+  for (const char* command : {"precompute s.toml -o m.json", "static s.toml --full"})
+    expect_error(command, {"s.toml: the material's numbers overflow or underflow double precision",
+                           "the stiffness diagonal spans [5.77e-301, 2.31e-300]",
+                           "youngs_modulus = 1e-300", "check the units"});
+  write("s.toml", beam_scene(kBeam.string(), "", replaced(base, "1000.0", "1e300")));
+  for (const char* command : {"simulate s.toml --full -o t.csv", "static s.toml --full"})
+    expect_error(command, {"the mass diagonal spans [4.17e+296, 1.67e+297]", "density = 1e+300"});
+}
+
+// dt so small that Newmark's 1/(beta dt^2) overflows: the message says so, not "reduce dt".
+TEST_F(BadInput, TimeStepBeyondDoublePrecision) {
+  write("s.toml", replaced(beam_scene(), "steps = 5", "steps = 5\ndt = 1e-200"));
+  for (const char* command : {"simulate s.toml --full -o t.csv", "simulate s.toml --reduced -o t.csv"})
+    expect_error(command, {"s.toml:15: integrator.dt = 1e-200: too small for double precision",
+                           "use a dt above 3e-153 s"});
+  write("s.toml", replaced(beam_scene(), "steps = 5", "steps = 5\ndt = 1e-150"));
+  expect_ok("simulate s.toml --reduced -o t.csv --quiet");
+}
+
+// In 3D two fixed vertices, or any number on one line, leave the rotation about that line free:
+// the advice says three vertices not on one line. A thin bar clamped properly is not refused
+// (its stiffness's pivots reach 1e-12 of the largest, which the old pivot test called rigid).
+TEST_F(BadInput, RigidMotionsAreJudgedFromTheGeometry) {
+  const std::string beam3d = (kSource / "examples/cantilever_3d/refine/beam_n1.msh").string();
+  write("line.toml", replaced(beam_scene(beam3d), "box = { x_max = 0.0 }",
+                              "box = { x_max = 0.0, y_max = 0.0 }"));
+  write("line.toml", replaced(slurp(dir_ / "line.toml"), "acceleration = [0.0, -9.81]",
+                              "acceleration = [0.0, -9.81, 0.0]"));
+  expect_error("modes line.toml",
+               {"line.toml: the [[constraints]] leave the body free to move rigidly",
+                "keeps 1 rigid motion free",
+                "fix at least three vertices, not on one line, of every connected part"});
+  // One vertex in 2D: two free (a rotation is one, about the vertex); the advice is the 2D one.
+  write("one.toml", replaced(beam_scene(), "box = { x_max = 0.0 }", "vertices = [0]"));
+  expect_error("modes one.toml", {"keeps 1 rigid motion free",
+                                  "fix at least two vertices of every connected part"});
+  // A 1 m bar 10 µm thick in 100 × 1 cells, clamped at x = 0.
+  std::string node = "202 2 0 0\n", ele = "200 3 0\n";
+  for (int j = 0; j <= 1; ++j)
+    for (int i = 0; i <= 100; ++i)
+      node += fmt::format("{} {} {}\n", 1 + j * 101 + i, i / 100.0, j * 1e-5);
+  for (int i = 0; i < 100; ++i) {
+    const int a = 1 + i, b = a + 1, c = b + 101, d = a + 101;
+    ele += fmt::format("{} {} {} {}\n{} {} {} {}\n", 2 * i + 1, a, b, c, 2 * i + 2, a, c, d);
+  }
+  write("bar.node", node);
+  write("bar.ele", ele);
+  write("bar.toml", beam_scene("bar.ele"));
+  expect_ok("modes bar.toml -n 2");
+}
+
+// A static solution with inverted elements: a warning with the count, exit 0 (the 3D beam under
+// 1e4 g converged to 37 of its 60 tetrahedra inverted with no word).
+TEST_F(BadInput, StaticSolutionWithInvertedElementsIsCounted) {
+  const std::string beam3d = (kSource / "examples/cantilever_3d/refine/beam_n1.msh").string();
+  write("g.toml", replaced(replaced(beam_scene(beam3d), "acceleration = [0.0, -9.81]",
+                                    "acceleration = [0.0, -9.81e4, 0.0]"),
+                           "box = { x_max = 0.0 }", "group = \"clamp\""));
+  const Outcome run = stvkc("static g.toml --full --quiet -o u.csv");
+  EXPECT_TRUE(run.exited && run.status == 0) << run.output;
+  EXPECT_NE(run.output.find("stvkc: warning: g.toml: the static solution inverts 37 of 60 "
+                            "tetrahedra (det F <= 0)"),
+            std::string::npos)
+      << run.output;
 }
 
 TEST_F(BadInput, NoConstraintsIsRefused) {
@@ -610,6 +681,31 @@ TEST_F(BadInput, ModelPayloadEditedByHand) {
   std::memcpy(&edited[at("fixed_dofs")], &far, sizeof far);
   write_payload(edited);
   expect_model_error({"m.json: array 'fixed_dofs'", "out of range"});
+
+  // Edits that keep every shape and value finite pass too; the model's physics is still checked
+  // (model/model_physics_check.cpp): a basis row on a fixed DOF, an all-zero K0 and a duplicate
+  // element were accepted with exit 0.
+  const int r = j["r"].get<int>();
+  int32_t fixed = 0;
+  std::memcpy(&fixed, &payload[at("fixed_dofs")], sizeof fixed);
+  edited = payload;
+  const double half = 0.5;
+  std::memcpy(&edited[at("U") + sizeof(double) * static_cast<size_t>(fixed) * r], &half,
+              sizeof half);
+  write_payload(edited);
+  expect_model_error({fmt::format("m.json: array 'U' has the non-zero entry 0.5 at fixed DOF {}",
+                                  fixed),
+                      "a clamped vertex would move"});
+  edited = payload;
+  std::fill_n(&edited[at("K0")], sizeof(double) * r * r, '\0');
+  write_payload(edited);
+  expect_model_error({"m.json: K0(0, 0) = 0 is not positive", "all-zero"});
+  edited = payload;
+  constexpr int per = 3;  // the beam's triangles: element 1 made a copy of element 0
+  std::memcpy(&edited[at("elements") + sizeof(int32_t) * per], &payload[at("elements")],
+              sizeof(int32_t) * per);
+  write_payload(edited);
+  expect_model_error({"m.json: elements 0 and 1 have the same vertices"});
 }
 
 // A model file that does not belong to the scene's mesh is refused, not indexed past its end.
@@ -819,6 +915,14 @@ TEST_F(BadInput, MessagesWithTheRealCause) {
   // Valid, only scaled: not "rank-deficient" (its mass norm overflowed to inf).
   write("u.txt", basis(1e300, false));
   expect_ok("precompute s.toml -o m.json --quiet");
+  // Kept at that scale (orthonormalize = false), the tables overflow: refused with the cause (it
+  // wrote a model with a non-finite C3, exit 0).
+  const std::string kept = slurp(dir_ / "s.toml");
+  write("s.toml", replaced(kept, "file = \"u.txt\"\n", "file = \"u.txt\"\northonormalize = false\n"));
+  expect_error("precompute s.toml -o m.json",
+               {"s.toml: the reduced table", "is not finite: the basis vectors' mass norms reach",
+                "scale the basis vectors to a mass norm near 1"});
+  write("s.toml", kept);
   // A UTF-8 byte-order mark is an encoding marker, not a first character of the first token.
   write("u.txt", "\xEF\xBB\xBF" + basis(1.0, false));
   write("s.toml", "\xEF\xBB\xBF" + slurp(dir_ / "s.toml"));
@@ -851,6 +955,31 @@ TEST_F(BadInput, MessagesWithTheRealCause) {
   EXPECT_NE(run.output.find("stvkc report: error: afile: cannot create the report folder"),
             std::string::npos)
       << run.output;
+  // A basis given twice is compared once, with a warning (it ran twice).
+  run = stvkc("report e.toml --bases lma,lma --quiet -o afile");
+  EXPECT_NE(run.output.find("stvkc: warning: report --bases lists lma more than once"),
+            std::string::npos)
+      << run.output;
+}
+
+// The report's sizes are checked against the mesh and the memory before the full-space
+// reference runs (it ran the whole reference first), naming the option the user wrote
+// (it named basis.size, a key the user never wrote).
+TEST_F(BadInput, ReportSizesCheckedBeforeTheReference) {
+  write("r.toml", replaced(beam_scene(), "steps = 5", "steps = 200000"));
+  const auto started = std::chrono::steady_clock::now();
+  expect_error("report r.toml --sizes 3,200 --quiet -o rep",
+               {"r.toml: report --sizes 200 asks for more basis vectors than the 120 free DOFs of "
+                "the mesh; use sizes up to 120"});
+  ::setenv("STVKC_MAX_MEMORY_BYTES", "1000000", 1);
+  expect_error("report r.toml --sizes 3,100 --quiet -o rep",
+               {"r.toml: report --sizes 100: r = 100 needs about", "STVKC_MAX_MEMORY_BYTES"});
+  ::unsetenv("STVKC_MAX_MEMORY_BYTES");
+  // 200,000 full-space steps would take minutes; both refusals came in well under that.
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(),
+            20.0);
+  const Outcome run = stvkc("report r.toml --sizes 3,200 --quiet -o rep");
+  EXPECT_EQ(run.output.find("basis.size"), std::string::npos) << run.output;
 }
 
 // ---- the command line itself -----------------------------------------------------------------

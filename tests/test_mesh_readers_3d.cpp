@@ -14,6 +14,7 @@
 #include "mesh/mesh_check.hpp"
 #include "mesh/mesh_io.hpp"
 #include "mesh/mesh_tetgen.hpp"
+#include "mesh/text_lines.hpp"
 #include "mesh_test_files.hpp"
 
 namespace stvkc {
@@ -143,6 +144,29 @@ TEST_F(MeshFiles, Gmsh3dTrianglesLinesPointsOnlyGroups) {
   const Mesh mesh = read_mesh(dir_ / "line.msh", "line.msh");
   EXPECT_EQ(mesh.num_elements(), 2);
   EXPECT_EQ(mesh.groups.at("physical_9"), (Ints{3, 4}));
+}
+
+// A volume and a surface group of one name: the scene selects groups by name, so they were merged
+// silently (the whole body clamped for the face's name). Refused at the second name's line.
+TEST_F(MeshFiles, GmshGroupsOfOneNameAndTwoDimensions) {
+  write("same.msh", replaced(kTets41, "3 1 \"body\"", "3 1 \"base\""));
+  expect_error("same.msh",
+               "same.msh:8: the physical group 'base' of dimension 3 has the name of the "
+               "dimension-2 group on line 7");
+  expect_error("same.msh", "give them different names in the .geo");
+}
+
+// A quadrangle or a 6-node triangle on the surface of a tetrahedral mesh: the advice is the 3D
+// one (the nodes, read first, span a volume), not "remesh with triangles in 2D".
+TEST_F(MeshFiles, GmshSurfaceTypesInATetMeshGetTheAdviceIn3d) {
+  const std::string more = replaced(kTets22, "$Elements\n5", "$Elements\n6");
+  write("quad.msh", replaced(more, "$EndElements", "6 3 2 1 1 1 2 5 3\n$EndElements"));
+  expect_error("quad.msh",
+               "quad.msh:19: element 6 has gmsh type 3 (4-node quadrangle); in 3D stvkc reads "
+               "4-node tetrahedra");
+  expect_error("quad.msh", "no Recombine of its surfaces");
+  write("t6.msh", replaced(more, "$EndElements", "6 9 2 1 1 1 2 3 4 5 1\n$EndElements"));
+  expect_error("t6.msh", "element 6 has gmsh type 9 (6-node second-order triangle); in 3D");
 }
 
 TEST_F(MeshFiles, Gmsh3dOtherVolumeTypes) {
@@ -407,9 +431,19 @@ TEST_F(MeshFiles, VegSeveralMaterialsNoRegion) {
   const std::string warning = testing::internal::GetCapturedStderr();
   EXPECT_EQ(mesh.element_material, (Ints{0, 0}));
   EXPECT_NE(warning.find("stvkc: warning: noregion.veg: the file defines 2 materials but no "
-                         "*REGION, so every element gets the first, 'soft' (line 17)"),
+                         "*REGION, so every element gets the first, 'soft' (noregion.veg:17)"),
             std::string::npos)
       << warning;
+  // The materials in an include: the warning cites the include's own line (the material's ENU line), with its name (it
+  // cited the including file with the included one's line number).
+  write("mats.veg", text.substr(text.find("*MATERIAL"),
+                                text.find("*SET") - text.find("*MATERIAL")));
+  write("withinclude.veg", text.substr(0, text.find("*MATERIAL")) + "*INCLUDE mats.veg\n");
+  testing::internal::CaptureStderr();
+  read_mesh(dir_ / "withinclude.veg", "withinclude.veg");
+  const std::string included = testing::internal::GetCapturedStderr();
+  EXPECT_NE(included.find("every element gets the first, 'soft' (mats.veg:2)"), std::string::npos)
+      << included;
 }
 
 TEST_F(MeshFiles, VegInclude) {
@@ -564,6 +598,20 @@ TEST_F(MeshFiles, VegIncludesBoundedTogether) {
   write("empty.veg", "");
   expect_error("fan.veg", "empty.veg: the .veg file and its includes hold 4096 bytes so far");
   ::unsetenv("STVKC_MAX_INPUT_BYTES");
+  // The budget counts each file's real buffer, and a tiny file keeps no spare capacity: each
+  // kept 64 KiB beside its text, so a fan of tiny includes within the limit reached 6 GB.
+  write("tiny.veg", "# a comment\n*INCLUDE empty.veg\n");
+  const TextLines tiny(dir_ / "tiny.veg", "tiny.veg", true);
+  EXPECT_LT(tiny.buffer_bytes(), 1024u);
+  EXPECT_GE(tiny.buffer_bytes(), tiny.bytes());
+}
+
+// A section keyword stands alone on its line: `*VERTICES junk` was read as *VERTICES.
+TEST_F(MeshFiles, VegKeywordWithTrailingWords) {
+  write("junk.veg", replaced(kVeg, "*VERTICES", "*VERTICES junk"));
+  expect_error("junk.veg", "*VERTICES stands alone on its line, found 'junk' after it");
+  write("junk2.veg", replaced(kVeg, "*ELEMENTS", "*ELEMENTS 7"));
+  expect_error("junk2.veg", "*ELEMENTS stands alone on its line, found '7' after it");
 }
 
 TEST_F(MeshFiles, VegMissingSections) {
@@ -580,7 +628,7 @@ TEST_F(MeshFiles, VegDuplicateNames) {
   write("set.veg", replaced(kVeg, "*REGION", "*SET tip\n1\n*REGION"));
   expect_error("set.veg", "set.veg:24: set 'tip' is defined twice (first at set.veg:21)");
   write("mat.veg", replaced(kVeg, "*material hard", "*MATERIAL soft"));
-  expect_error("mat.veg", "mat.veg:18: material 'soft' is defined twice (first on line 17)");
+  expect_error("mat.veg", "mat.veg:18: material 'soft' is defined twice (first at mat.veg:17)");
   write("all.veg", replaced(kVeg, "*SET tip", "*SET allElements"));
   expect_error("all.veg", "all.veg:21: allElements is Vega's built-in set");
 }

@@ -95,16 +95,21 @@ std::string read_input_file(const InputFile& in) {
   size_t got = 0;
   for (;;) {
     if (got == text.size()) {
-      // A file that grows while it is read: read on, within the limit.
-      if (text.size() >= limit) {
-        char probe;
-        const ssize_t more = ::read(fd.fd, &probe, 1);
-        if (more > 0) too_big(text.size() + 1);
-        if (more == 0) break;
+      // At the size stat gave: one byte tells whether the file grew while it was read. Only then
+      // does the buffer grow (read on, within the limit), so a file that did not keeps no spare
+      // capacity (64 KiB a file were kept before, which a fan of tiny .veg includes multiplied
+      // past the budget).
+      char probe;
+      const ssize_t more = ::read(fd.fd, &probe, 1);
+      if (more == 0) break;
+      if (more < 0) {
         if (errno == EINTR) continue;
         fail("{}: cannot read the {} ({})", name, in.what, std::strerror(errno));
       }
+      if (text.size() >= limit) too_big(text.size() + 1);
       text.resize(std::min<std::uintmax_t>(limit, text.size() + 65536));
+      text[got++] = probe;
+      continue;
     }
     const ssize_t n = ::read(fd.fd, text.data() + got, text.size() - got);
     if (n == 0) break;
@@ -116,6 +121,7 @@ std::string read_input_file(const InputFile& in) {
     got += static_cast<size_t>(n);
   }
   text.resize(got);
+  if (text.capacity() > got + 4096) text.shrink_to_fit();
   if (in.shapes_model && recording_inputs()) record_input(st, in.path, in.what, text);
   if (in.text && text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3);
   return text;

@@ -1,16 +1,37 @@
 #include "fem/problem.hpp"
 
 #include <Eigen/SparseCholesky>
+#include <string>
 
 #include "common/error.hpp"
 #include "common/inputs_read.hpp"
 #include "fem/element_materials.hpp"
+#include "fem/rigid_motions.hpp"
 #include "mesh/mesh_check.hpp"
 #include "mesh/mesh_io.hpp"
 #include "scene/scene_dimension.hpp"
 #include "scene/selection.hpp"
 
 namespace stvkc {
+
+namespace {
+
+// The smallest LDLᵀ pivot of K0 against the largest below which K0 is singular. A mechanism's is
+// at round-off (measured -3.5e-16 for two squares joined at a vertex); a thin bar clamped
+// properly is small too, 2.65e-13 for a 1 m bar 10 µm thick (refused at the 1e-11 this used to
+// be). tests/test_rigid_motions.cpp measures both.
+constexpr double kMechanismPivot = 1e-15;
+
+// The range of the stiffness and mass diagonals the solvers may square without leaving double
+// precision (about 1e±308), with room for the mesh's own spread of element sizes.
+constexpr double kMinWorkingScale = 1e-140, kMaxWorkingScale = 1e140;
+
+std::string rigid_advice(int dim) {
+  return dim == 3 ? "fix at least three vertices, not on one line, of every connected part"
+                  : "fix at least two vertices of every connected part";
+}
+
+}  // namespace
 
 Problem make_problem(Scene scene) {
   const InputsRecording reading;  // the mesh and every file the constraints name
@@ -23,6 +44,12 @@ Problem make_problem(Scene scene) {
         "reduced model cannot represent yet: fix at least one vertex set",
         scene.file.filename().string());
   const std::vector<int> fixed = fixed_dofs(mesh, scene);
+  if (const auto free = free_rigid_motion(mesh, fixed))
+    fail(
+        "{}: the [[constraints]] leave the body free to move rigidly: the part of the mesh with "
+        "vertex {} ({} vertices, {} of them constrained) keeps {} rigid motion{} free; {}",
+        scene.file.filename().string(), free->vertex, free->part_vertices, free->fixed_vertices,
+        free->free_motions, free->free_motions == 1 ? "" : "s", rigid_advice(mesh.dim));
   Problem p;
   ElementMaterials em = element_materials(scene, mesh);
   if (mesh.dim == 3)
@@ -37,22 +64,39 @@ Problem make_problem(Scene scene) {
   // the largest) for a rigid mode, and ≥ 1e-5 of it for the example scenes.
   {
     const SparseMatrix K0 = p.fem->rest_stiffness(), M = p.fem->mass();
-    if (!K0.coeffs().allFinite() || !M.coeffs().allFinite() || !(M.diagonal().minCoeff() > 0)) {
+    // The solvers square these numbers (energies, residual norms, the eigenproblem's scaling),
+    // so they must stay well inside double precision, not only finite: E = 1e-300 used to end
+    // as a rank-deficient basis or a Newton failure that blamed the load.
+    const auto within = [](const Eigen::VectorXd& d) {
+      return d.allFinite() && d.minCoeff() >= kMinWorkingScale && d.maxCoeff() <= kMaxWorkingScale;
+    };
+    const Eigen::VectorXd Kd = K0.diagonal(), Md = M.diagonal();
+    if (!K0.coeffs().allFinite() || !M.coeffs().allFinite() || !within(Kd) || !within(Md)) {
       const Material& m = em.materials.front();
+      const auto span = [](const SparseMatrix& A, const Eigen::VectorXd& d) {
+        return A.coeffs().allFinite() ? fmt::format("spans [{:.3g}, {:.3g}]", d.minCoeff(),
+                                                    d.maxCoeff())
+                                      : std::string("is not finite");
+      };
       fail(
-          "{}: the material's numbers overflow or underflow double precision (a non-finite "
-          "stiffness or a zero mass from youngs_modulus = {}, density = {}, thickness = {}); "
-          "check the units (SI: Pa, kg/m^3, m)",
-          scene.file.filename().string(), m.youngs_modulus, m.density, m.thickness);
+          "{}: the material's numbers overflow or underflow double precision: the stiffness "
+          "diagonal {} and the mass diagonal {}, outside the {:g} to {:g} the solvers can "
+          "square (from youngs_modulus = {}, density = {}, thickness = {}); check the units (SI: "
+          "Pa, kg/m^3, m) or rescale the problem",
+          scene.file.filename().string(), span(K0, Kd), span(M, Md), kMinWorkingScale,
+          kMaxWorkingScale, m.youngs_modulus, m.density, m.thickness);
     }
+    // Rigid motions were refused above from the geometry; what is left singular is a
+    // mechanism (parts joined at a single vertex or edge), whose pivot is at round-off.
     auto ldlt = std::make_shared<SparseLdlt>(K0);
     if (ldlt->info() != Eigen::Success ||
-        !(ldlt->vectorD().minCoeff() > 1e-11 * ldlt->vectorD().maxCoeff()))
+        !(ldlt->vectorD().minCoeff() > kMechanismPivot * ldlt->vectorD().maxCoeff()))
       fail(
-          "{}: the [[constraints]] leave the body free to move rigidly (its stiffness is "
-          "singular), e.g. rotate about a single fixed vertex, or a part of the mesh is held by "
-          "no constraint; fix at least two vertices of every connected part",
-          scene.file.filename().string());
+          "{}: the stiffness is singular although the [[constraints]] hold every part of the "
+          "mesh: parts joined only at a vertex{} turn about it freely; join them through "
+          "elements, or constrain each part ({})",
+          scene.file.filename().string(), mesh.dim == 3 ? " or an edge" : "",
+          rigid_advice(mesh.dim));
     p.K0_ldlt = std::move(ldlt);
   }
   p.loads = assemble_loads(*p.fem, scene);

@@ -308,6 +308,16 @@ class GmshReader {
       const int dim = static_cast<int>(in_.next_int("the physical group's dimension"));
       const int tag = static_cast<int>(in_.next_int("the physical tag"));
       const std::string name(in_.next("the physical group's name"));
+      // The scene selects a group by name, over every dimension: a volume and a surface of one
+      // name were merged into one vertex set (the whole volume clamped for a face's name).
+      const int line = in_.line();
+      const auto [first, fresh] = name_dims_.try_emplace(name, dim, line);
+      if (!fresh && first->second.first != dim)
+        in_.error(line, fmt::format("the physical group '{}' of dimension {} has the name of the "
+                                    "dimension-{} group on line {}; the scene selects groups by "
+                                    "name, so the two would be merged: give them different "
+                                    "names in the .geo",
+                                    name, dim, first->second.first, first->second.second));
       physical_names_[{dim, tag}] = name;
     }
     in_.expect_end("$PhysicalNames", header_line);
@@ -406,13 +416,27 @@ class GmshReader {
     in_.expect_end("$Nodes", header_line);
   }
 
+  // Whether the nodes read so far span a volume (not one plane z = const): the mesh is 3D then,
+  // whatever element types its surfaces have.
+  bool nodes_span_a_volume() const {
+    if (z_.empty()) return false;
+    const auto [zmin, zmax] = std::minmax_element(z_.begin(), z_.end());
+    const auto [xmin, xmax] = std::minmax_element(x_.begin(), x_.end());
+    const auto [ymin, ymax] = std::minmax_element(y_.begin(), y_.end());
+    const double extent = std::hypot(*xmax - *xmin, *ymax - *ymin);
+    return *zmax - *zmin > 1e-12 * std::max({extent, std::abs(*zmin), std::abs(*zmax)});
+  }
+
+  // The advice follows the mesh's dimension (a quadrangle or 6-node triangle on the surface of a
+  // tetrahedral mesh got the 2D advice), told by the element type or the nodes (read first).
   [[noreturn]] void unsupported_type(int line, int type, const std::string& which) {
-    if (other_volume_type(type))
+    if (other_volume_type(type) || nodes_span_a_volume())
       in_.error(line, fmt::format("{} has gmsh type {} ({}); in 3D stvkc reads 4-node tetrahedra "
                                   "(type 4), with triangles (2), lines (1) and points (15) for "
                                   "physical groups: remesh the volume with first-order tetrahedra "
-                                  "only (Mesh.ElementOrder = 1, no Recombine3DAll, no "
-                                  "transfinite or extruded hexahedra and prisms)",
+                                  "only (Mesh.ElementOrder = 1, no Recombine of its "
+                                  "surfaces, no Recombine3DAll, no transfinite or extruded "
+                                  "hexahedra and prisms)",
                                   which, type, type_name(type)));
     in_.error(line, fmt::format("{} has gmsh type {} ({}); stvkc reads 3-node triangles (type 2), "
                                 "with lines (type 1) and points (type 15) for physical groups: "
@@ -626,6 +650,7 @@ class GmshReader {
   int version_ = 4;
   bool have_entities_ = false;
   std::map<GroupKey, std::string> physical_names_;
+  std::map<std::string, std::pair<int, int>> name_dims_;  // name → (dimension, line) first seen
   std::map<EntityKey, std::vector<int>> entity_physicals_;
   std::map<EntityKey, std::vector<int>> entity_nodes_;  // 4.1: nodes of the entity's blocks
   std::map<GroupKey, std::vector<int>> group_nodes_;

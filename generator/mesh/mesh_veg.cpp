@@ -75,14 +75,16 @@ class VegText {
     }
     paths_.push_back(file);
     const TextLines& text = *files_.back();
-    // Every file counts at least 1 KiB, so that a fan of includes of empty files is bounded by the
-    // same limit (a million files at the default) rather than only by the time it takes.
-    bytes_ += std::max<std::uintmax_t>(text.bytes(), 1024);
+    // Every file counts its real buffer, at least 1 KiB (for its lines and tokens), so that a fan
+    // of includes of tiny files is bounded by the same limit (a million files at the default)
+    // rather than only by the time it takes. Counting the text alone missed the 64 KiB spare
+    // buffer each file kept then: 6 GB for a fan within the limit.
+    bytes_ += std::max<std::uintmax_t>(text.buffer_bytes(), 1024);
     const std::uintmax_t limit = input_limit(kMaxMeshBytes);
     if (bytes_ > limit)
       fail(
-          "{}: the .veg file and its includes hold {} bytes so far (each file counted as at least "
-          "1 KiB), more than the limit of {} for a mesh; set {} to read a larger mesh",
+          "{}: the .veg file and its includes hold {} bytes so far (each file's buffer counted, "
+          "at least 1 KiB), more than the limit of {} for a mesh; set {} to read a larger mesh",
           name, bytes_, limit, kMaxInputSetting);
     chain_.push_back(key);
     for (const TextLine& line : text.lines()) {
@@ -130,6 +132,13 @@ class VegReader {
     while (next_ < lines_.size()) {
       const VegLine& line = lines_[next_++];
       const std::string keyword = upper(line[0]);
+      // These keywords stand alone on their line (their data follows on the next ones): a
+      // `*VERTICES junk` was read as *VERTICES.
+      if ((keyword == "*VERTICES" || keyword == "*ELEMENTS" || keyword == "*REGION") &&
+          line.size() != 1)
+        line.error(fmt::format("{} stands alone on its line, found '{}' after it; put the "
+                               "section's data on the lines that follow",
+                               line[0], line[1]));
       if (keyword == "*VERTICES") {
         read_vertices(line);
       } else if (keyword == "*ELEMENTS") {
@@ -317,9 +326,10 @@ class VegReader {
                              material.poisson_ratio));
     const auto [it, inserted] = material_index_.emplace(name, static_cast<int>(materials_.size()));
     if (!inserted)
-      keyword.error(fmt::format("material '{}' is defined twice (first on line {}); rename one",
-                                name, materials_[it->second].line));
+      keyword.error(fmt::format("material '{}' is defined twice (first at {}); rename one", name,
+                                material_lines_[it->second].where()));
     materials_.push_back(material);
+    material_lines_.push_back(line);
     if (!at_keyword())
       lines_[next_].error(
           fmt::format("unexpected data after material '{}' (line {}); a "
@@ -386,8 +396,9 @@ class VegReader {
       if (materials_.size() > 1)
         warn(
             "{}: the file defines {} materials but no *REGION, so every element gets the first, "
-            "'{}' (line {}), as Vega does; add a *REGION to give the others elements",
-            text_.root_name(), materials_.size(), materials_[0].name, materials_[0].line);
+            "'{}' ({}), as Vega does; add a *REGION to give the others elements",
+            text_.root_name(), materials_.size(), materials_[0].name,
+            material_lines_[0].where());
       mesh.element_material.assign(ne, 0);
       return;
     }
@@ -429,6 +440,9 @@ class VegReader {
   std::vector<int> element_lines_;
   const TextLines* elements_file_ = nullptr;
   std::vector<MeshMaterial> materials_;
+  // Where each material is defined: an included file's line is cited with that file's name (the
+  // warning above cited the including file with the included one's line number).
+  std::vector<VegLine> material_lines_;
   std::map<std::string, int> material_index_;
   std::map<std::string, VegSet> sets_;
   std::vector<VegRegion> regions_;

@@ -32,6 +32,8 @@ class TextLines {
   const std::string& name() const { return name_; }
   const std::vector<TextLine>& lines() const { return lines_; }
   size_t bytes() const { return text_.size(); }
+  // The text buffer's real size, spare capacity included: what a budget of memory counts.
+  size_t buffer_bytes() const { return text_.capacity(); }
 
   [[noreturn]] void error(int line, const std::string& message) const;
 

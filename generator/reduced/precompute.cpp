@@ -2,9 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <string_view>
+#include <utility>
 #include <filesystem>
 
+#include "common/error.hpp"
 #include "common/sha256.hpp"
 #include "mesh/mesh_io.hpp"
 #include "reduced/coefficients.hpp"
@@ -45,6 +50,31 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Tables that overflowed (a basis kept at a huge scale: C3 grows as its cube, C4 as its fourth
+// power) used to be written as a model with exit 0; the cause is the scale, so say so.
+void check_finite_tables(const ReducedModel& m, const Eigen::MatrixXd& U_free, const Fem& fem,
+                         const std::string& scene) {
+  const std::pair<const char*, bool> tables[] = {{"K0", m.K0.allFinite()},
+                                                 {"C3", m.C3.allFinite()},
+                                                 {"C4", m.C4.allFinite()},
+                                                 {"M", m.M.allFinite()}};
+  for (const auto& [name, finite] : tables) {
+    if (finite) continue;
+    const SparseMatrix M = fem.mass();
+    double largest = 0.0;
+    for (Eigen::Index k = 0; k < U_free.cols(); ++k)
+      largest = std::max(largest, std::sqrt(U_free.col(k).dot(M * U_free.col(k))));
+    fail(
+        "{}: the reduced table {} is not finite: the basis vectors' mass norms reach {:.3g}, "
+        "and {} grows with the basis scale ({}), past the range of a double; scale the basis "
+        "vectors to a mass norm near 1, or let basis.orthonormalize = true do it",
+        scene, name, largest, name,
+        std::string_view(name) == "C4" ? "as its fourth power"
+        : std::string_view(name) == "C3" ? "as its cube"
+                                         : "as its square");
+  }
+}
+
 }  // namespace
 
 ReducedModel reduce(const Problem& p, const Basis& basis, const PrecomputeOptions& options,
@@ -72,6 +102,7 @@ ReducedModel reduce(const Problem& p, const Basis& basis, const PrecomputeOption
     m.M = basis.U.transpose() * (M * basis.U);
     m.M = 0.5 * (m.M + m.M.transpose()).eval();
   }
+  check_finite_tables(m, basis.U, fem, p.scene.file.string());
   for (const NodalLoad& load : p.loads) {
     ReducedLoad rl;
     rl.kind = load.kind;

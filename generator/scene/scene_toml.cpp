@@ -590,9 +590,20 @@ Integrator Reader::read_integrator(const toml::table& root) const {
   const auto read = [&](const auto& s, auto& to) {
     if (auto field = setting(*t, p, s)) to = field->value;
   };
-  read(schema::integrator_dt, in.dt);
+  const auto dt = setting(*t, p, schema::integrator_dt);
+  if (dt) in.dt = dt->value;
   read(schema::integrator_steps, in.steps);
   read(schema::integrator_beta, in.beta);
+  // Newmark's coefficients hold 1/(β dt²) (dt² for central differences): below the smallest
+  // normal double it is infinite or zero, and every step ends as "diverged ... reduce dt".
+  if (dt) {
+    const double scale = (in.beta > 0.0 ? in.beta : 1.0) * in.dt * in.dt;
+    check(*dt, scale >= std::numeric_limits<double>::min(),
+          "too small for double precision: Newmark's {} = {:g} underflows (the smallest "
+          "normal double is {:g}), so no step could move the body; use a dt above {:.1g} s",
+          in.beta > 0.0 ? "beta dt^2" : "dt^2", scale, std::numeric_limits<double>::min(),
+          std::sqrt(std::numeric_limits<double>::min() / (in.beta > 0.0 ? in.beta : 1.0)) * 10);
+  }
   read(schema::integrator_gamma, in.gamma);
   read(schema::integrator_newton_iterations, in.newton_iterations);
   read(schema::integrator_tolerance, in.tolerance);
