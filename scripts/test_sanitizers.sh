@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The test suite under AddressSanitizer and UndefinedBehaviorSanitizer: CMakePresets.json's asan
-# preset (build-asan/, RelWithDebInfo, no -march=native, no benchmarks), built and run with ctest.
+# preset (build-asan/, -O1 -g, no -march=native, no benchmarks), built and run with ctest. -O1, as
+# the sanitizers' own documentation advises: the ASan build is most of CI's time, and -O2 compiled
+# its slowest file (test_table_kernel.cpp) in 250 s against -O1's 153 s.
 # Any sanitizer report fails the test it happens in. JOBS overrides the parallelism.
 #   scripts/test_sanitizers.sh          the whole suite
 #   scripts/test_sanitizers.sh --ci     all but the three tests that only drive outside compilers
