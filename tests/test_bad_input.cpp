@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -271,7 +273,76 @@ TEST_F(BadInput, MaterialBeyondDoublePrecision) {
     expect_error(command, {"s.toml: the material's numbers overflow or underflow double precision",
                            "youngs_modulus = 1e+300"});
   write("s.toml", beam_scene(kBeam.string(), "", replaced(base, "1000.0", "1e-320")));
-  expect_error("simulate s.toml --reduced -o t.csv", {"a zero mass", "density = 1e-320"});
+  expect_error("simulate s.toml --reduced -o t.csv",
+               {"the mass diagonal spans [0, ", "density = 1e-320"});
+  // Finite but past what the solvers can square: E = 1e-300 ended as "only 0 of the 9 vectors
+  // are independent" (precompute) or a Newton failure blaming the load (static); density =
+  // 1e300 the same, and a "not finite" state blaming dt (simulate).
+  write("s.toml", beam_scene(kBeam.string(), "", replaced(base, "1.0e6", "1e-300")));
+  for (const char* command : {"precompute s.toml -o m.json", "static s.toml --full"})
+    expect_error(command, {"s.toml: the material's numbers overflow or underflow double precision",
+                           "the stiffness diagonal spans [5.77e-301, 2.31e-300]",
+                           "youngs_modulus = 1e-300", "check the units"});
+  write("s.toml", beam_scene(kBeam.string(), "", replaced(base, "1000.0", "1e300")));
+  for (const char* command : {"simulate s.toml --full -o t.csv", "static s.toml --full"})
+    expect_error(command, {"the mass diagonal spans [4.17e+296, 1.67e+297]", "density = 1e+300"});
+}
+
+// dt so small that Newmark's 1/(beta dt^2) overflows: the message says so, not "reduce dt".
+TEST_F(BadInput, TimeStepBeyondDoublePrecision) {
+  write("s.toml", replaced(beam_scene(), "steps = 5", "steps = 5\ndt = 1e-200"));
+  for (const char* command : {"simulate s.toml --full -o t.csv", "simulate s.toml --reduced -o t.csv"})
+    expect_error(command, {"s.toml:15: integrator.dt = 1e-200: too small for double precision",
+                           "use a dt above 3e-153 s"});
+  write("s.toml", replaced(beam_scene(), "steps = 5", "steps = 5\ndt = 1e-150"));
+  expect_ok("simulate s.toml --reduced -o t.csv --quiet");
+}
+
+// In 3D two fixed vertices, or any number on one line, leave the rotation about that line free:
+// the advice says three vertices not on one line. A thin bar clamped properly is not refused
+// (its stiffness's pivots reach 1e-12 of the largest, which the old pivot test called rigid).
+TEST_F(BadInput, RigidMotionsAreJudgedFromTheGeometry) {
+  const std::string beam3d = (kSource / "examples/cantilever_3d/refine/beam_n1.msh").string();
+  write("line.toml", replaced(beam_scene(beam3d), "box = { x_max = 0.0 }",
+                              "box = { x_max = 0.0, y_max = 0.0 }"));
+  write("line.toml", replaced(slurp(dir_ / "line.toml"), "acceleration = [0.0, -9.81]",
+                              "acceleration = [0.0, -9.81, 0.0]"));
+  expect_error("modes line.toml",
+               {"line.toml: the [[constraints]] leave the body free to move rigidly",
+                "keeps 1 rigid motion free",
+                "fix at least three vertices, not on one line, of every connected part"});
+  // One vertex in 2D: two free (a rotation is one, about the vertex); the advice is the 2D one.
+  write("one.toml", replaced(beam_scene(), "box = { x_max = 0.0 }", "vertices = [0]"));
+  expect_error("modes one.toml", {"keeps 1 rigid motion free",
+                                  "fix at least two vertices of every connected part"});
+  // A 1 m bar 10 µm thick in 100 × 1 cells, clamped at x = 0.
+  std::string node = "202 2 0 0\n", ele = "200 3 0\n";
+  for (int j = 0; j <= 1; ++j)
+    for (int i = 0; i <= 100; ++i)
+      node += fmt::format("{} {} {}\n", 1 + j * 101 + i, i / 100.0, j * 1e-5);
+  for (int i = 0; i < 100; ++i) {
+    const int a = 1 + i, b = a + 1, c = b + 101, d = a + 101;
+    ele += fmt::format("{} {} {} {}\n{} {} {} {}\n", 2 * i + 1, a, b, c, 2 * i + 2, a, c, d);
+  }
+  write("bar.node", node);
+  write("bar.ele", ele);
+  write("bar.toml", beam_scene("bar.ele"));
+  expect_ok("modes bar.toml -n 2");
+}
+
+// A static solution with inverted elements: a warning with the count, exit 0 (the 3D beam under
+// 1e4 g converged to 37 of its 60 tetrahedra inverted with no word).
+TEST_F(BadInput, StaticSolutionWithInvertedElementsIsCounted) {
+  const std::string beam3d = (kSource / "examples/cantilever_3d/refine/beam_n1.msh").string();
+  write("g.toml", replaced(replaced(beam_scene(beam3d), "acceleration = [0.0, -9.81]",
+                                    "acceleration = [0.0, -9.81e4, 0.0]"),
+                           "box = { x_max = 0.0 }", "group = \"clamp\""));
+  const Outcome run = stvkc("static g.toml --full --quiet -o u.csv");
+  EXPECT_TRUE(run.exited && run.status == 0) << run.output;
+  EXPECT_NE(run.output.find("stvkc: warning: g.toml: the static solution inverts 37 of 60 "
+                            "tetrahedra (det F <= 0)"),
+            std::string::npos)
+      << run.output;
 }
 
 TEST_F(BadInput, NoConstraintsIsRefused) {
@@ -441,6 +512,70 @@ TEST_F(BadInput, BasisSizesBeyondTheModel) {
                {"s.toml:17: basis.size = 4: more than the 3 vectors"});
 }
 
+// ---- basis kinds: Ritz vectors and POD ---------------------------------------------------------
+
+// Each kind's keys: a key of another kind is refused at its line, and each kind's size bound and
+// required key named. The beam scene's [basis] is at line 15, its first key at 16.
+TEST_F(BadInput, BasisKindsTakeTheirOwnKeys) {
+  const std::string ritz =
+      replaced(beam_scene(), "linear_modes = 3", "kind = \"ritz\"\nritz_vectors = 3");
+  write("s.toml", ritz);
+  expect_ok("precompute s.toml -o m.json --quiet");
+  EXPECT_NE(slurp(dir_ / "m.json").find("\"ritz_derivatives\""), std::string::npos);
+  write("s.toml", replaced(ritz, "size = 4", "size = 10"));
+  expect_error("precompute s.toml -o m.json",
+               {"s.toml:18: basis.size = 10: more than the 9 vectors that ritz_vectors = 3 with "
+                "modal derivatives provides"});
+  write("s.toml", ritz + "linear_modes = 3\n");
+  expect_error("precompute s.toml -o m.json",
+               {"s.toml:19: basis.linear_modes: only for kind = \"modes\" (this basis is "
+                "\"ritz\"); the Ritz vectors' count is basis.ritz_vectors"});
+  write("s.toml", ritz + "load_vectors = true\n");
+  expect_error("precompute s.toml -o m.json",
+               {"s.toml:19: basis.load_vectors: Ritz vectors start from the loads' static "
+                "responses already"});
+  write("s.toml", beam_scene() + "ritz_vectors = 4\n");
+  expect_error("precompute s.toml -o m.json",
+               {"s.toml:18: basis.ritz_vectors: only for kind = \"ritz\""});
+  write("s.toml", beam_scene() + "training_scene = \"t.toml\"\n");
+  expect_error("precompute s.toml -o m.json",
+               {"s.toml:18: basis.training_scene: only for kind = \"pod\""});
+  write("s.toml", replaced(beam_scene(), "linear_modes = 3", "kind = \"pod\""));
+  expect_error("precompute s.toml -o m.json",
+               {"s.toml:16: basis.kind = \"pod\" needs basis.training_scene"});
+  write("s.toml", replaced(beam_scene(), "linear_modes = 3", "kind = \"lanczos\""));
+  expect_error("precompute s.toml -o m.json",
+               {"s.toml:16: basis.kind = \"lanczos\": expected one of: modes, ritz, pod"});
+}
+
+// POD from a training scene: on the same mesh it precomputes; a training scene on another mesh,
+// with other constraints or missing is named with what to do.
+TEST_F(BadInput, PodTrainingSceneMustMatchTheMesh) {
+  const std::string pod =
+      replaced(beam_scene(), "linear_modes = 3", "kind = \"pod\"\ntraining_scene = \"t.toml\"");
+  write("s.toml", pod);
+  // The training scene: the same beam under a tip-down gravity for 20 steps.
+  write("t.toml", replaced(replaced(beam_scene(), "steps = 5", "steps = 20"), "-9.81", "-30.0"));
+  expect_ok("precompute s.toml -o m.json --quiet");
+  EXPECT_NE(slurp(dir_ / "m.json").find("\"pod\""), std::string::npos);
+  write_grid(dir_ / "grid", 2, 1);
+  write("t.toml", beam_scene("grid.ele"));
+  expect_error("precompute s.toml -o m.json",
+               {"s.toml: basis.training_scene t.toml is on another mesh (6 vertices, 4 elements; "
+                "this scene: 63, 80); a POD basis needs the same mesh"});
+  write("t.toml", replaced(beam_scene(), "x_max = 0.0", "x_max = 0.1"));
+  expect_error("precompute s.toml -o m.json",
+               {"s.toml: basis.training_scene t.toml constrains other DOFs",
+                "a POD basis needs the same [[constraints]]"});
+  fs::remove(dir_ / "t.toml");
+  expect_error("precompute s.toml -o m.json", {"t.toml"});
+  // The report's pod basis is the scene's own training scene; a scene without one is told so
+  // before anything is compiled.
+  write("r.toml", replaced(beam_scene(), "steps = 5", "steps = 10"));
+  expect_error("report r.toml --bases pod --sizes 2 --quiet -o rep",
+               {"r.toml: --bases pod needs basis.training_scene in the scene's [basis] table"});
+}
+
 // ---- a user basis ----------------------------------------------------------------------------
 
 TEST_F(BadInput, BadBasisFiles) {
@@ -489,9 +624,9 @@ TEST_F(BadInput, BadBasisFiles) {
 TEST_F(BadInput, ModelOfAnotherVersionOrTruncated) {
   write_model();
   const std::string header = slurp(dir_ / "m.json"), payload = slurp(dir_ / "m.bin");
-  write("m.json", replaced(header, "\"format_version\": 2", "\"format_version\": 3"));
-  expect_model_error({"m.json: model format version 3, but this stvkc reads versions 1 and 2"});
-  expect_error("precompute m.json --size 2 -o cut.json", {"m.json: model format version 3"});
+  write("m.json", replaced(header, "\"format_version\": 3", "\"format_version\": 4"));
+  expect_model_error({"m.json: model format version 4, but this stvkc reads versions 1, 2 and 3"});
+  expect_error("precompute m.json --size 2 -o cut.json", {"m.json: model format version 4"});
   write("m.json", header.substr(0, header.size() / 2));
   expect_model_error({"m.json: not a valid model header (JSON error at byte"});
   write("m.json", header);
@@ -610,6 +745,31 @@ TEST_F(BadInput, ModelPayloadEditedByHand) {
   std::memcpy(&edited[at("fixed_dofs")], &far, sizeof far);
   write_payload(edited);
   expect_model_error({"m.json: array 'fixed_dofs'", "out of range"});
+
+  // Edits that keep every shape and value finite pass too; the model's physics is still checked
+  // (model/model_physics_check.cpp): a basis row on a fixed DOF, an all-zero K0 and a duplicate
+  // element were accepted with exit 0.
+  const int r = j["r"].get<int>();
+  int32_t fixed = 0;
+  std::memcpy(&fixed, &payload[at("fixed_dofs")], sizeof fixed);
+  edited = payload;
+  const double half = 0.5;
+  std::memcpy(&edited[at("U") + sizeof(double) * static_cast<size_t>(fixed) * r], &half,
+              sizeof half);
+  write_payload(edited);
+  expect_model_error({fmt::format("m.json: array 'U' has the non-zero entry 0.5 at fixed DOF {}",
+                                  fixed),
+                      "a clamped vertex would move"});
+  edited = payload;
+  std::fill_n(&edited[at("K0")], sizeof(double) * r * r, '\0');
+  write_payload(edited);
+  expect_model_error({"m.json: K0(0, 0) = 0 is not positive", "all-zero"});
+  edited = payload;
+  constexpr int per = 3;  // the beam's triangles: element 1 made a copy of element 0
+  std::memcpy(&edited[at("elements") + sizeof(int32_t) * per], &payload[at("elements")],
+              sizeof(int32_t) * per);
+  write_payload(edited);
+  expect_model_error({"m.json: elements 0 and 1 have the same vertices"});
 }
 
 // A model file that does not belong to the scene's mesh is refused, not indexed past its end.
@@ -638,7 +798,7 @@ TEST_F(BadInput, StaleModelIsRefused) {
   write("beam.msh", slurp(kBeam));
   write("beam.toml", beam_scene("beam.msh") + "# edited\n");
   expect_error("static beam.toml --reduced --model m.json",
-               {"m.json: precomputed from another version of the scene beam.toml",
+               {"m.json: precomputed from another version of the scene file beam.toml",
                 "re-run `stvkc precompute beam.toml -o m.json`"});
   // Triangle files: the scene names the .ele, but an edited .node changes the mesh as much.
   write_grid(dir_ / "grid", 2, 1);
@@ -647,7 +807,68 @@ TEST_F(BadInput, StaleModelIsRefused) {
   expect_ok("static grid.toml --reduced --model g.json --quiet");
   write("grid.node", replaced(slurp(dir_ / "grid.node"), "5 1 1", "5 1.1 1"));
   expect_error("static grid.toml --reduced --model g.json",
-               {"g.json: precomputed from another version of the mesh", "grid.ele"});
+               {"g.json: precomputed from another version of the mesh file grid.node"});
+}
+
+// Every file that shapes a model is in its provenance (provenance.inputs), as read: an edit to
+// any one refuses --model naming that file, and `stvkc inputs` and `precompute --depfile` list
+// it. A moved clamp in a .bou, an edited .veg *INCLUDE or TetGen/Triangle .ele used to run with
+// the old model and exit 0.
+TEST_F(BadInput, StaleModelOfAnyInputIsRefused) {
+  const auto lists = [&](const std::string& text, const std::vector<std::string>& files) {
+    for (const std::string& f : files)
+      EXPECT_NE(text.find((dir_ / f).string()), std::string::npos) << f << " in:\n" << text;
+  };
+  const auto refused = [&](const std::string& scene, const std::string& what) {
+    expect_error(fmt::format("static {} --reduced --model m.json", scene),
+                 {"m.json: precomputed from another version of the " + what,
+                  fmt::format("re-run `stvkc precompute {} -o m.json`", scene)});
+  };
+  // Vega: the mesh through an *INCLUDE, the clamp from a .bou.
+  const fs::path bar = kSource / "examples/two_material_bar";
+  write("part.veg", slurp(bar / "bar.veg"));
+  write("main.veg", "*INCLUDE part.veg\n");
+  const std::string clamp = slurp(bar / "bar.bou");
+  write("clamp.bou", clamp);
+  write("v.toml",
+        "name = \"bar\"\n[mesh]\nfile = \"main.veg\"\n[[constraints]]\nfile = \"clamp.bou\"\n"
+        "[[loads]]\nkind = \"gravity\"\nacceleration = [0.0, 0.0, -9.81]\n"
+        "[basis]\nlinear_modes = 3\nsize = 4\n");
+  expect_ok("precompute v.toml -o m.json --depfile m.d --quiet");
+  lists(slurp(dir_ / "m.d"), {"m.json:", "v.toml", "main.veg", "part.veg", "clamp.bou"});
+  lists(stvkc("inputs v.toml").output, {"v.toml", "main.veg", "part.veg", "clamp.bou"});
+  expect_ok("static v.toml --reduced --model m.json --quiet");
+  write("part.veg", slurp(bar / "bar.veg") + "# edited\n");
+  refused("v.toml", "mesh file part.veg");
+  write("part.veg", slurp(bar / "bar.veg"));
+  write("clamp.bou", replaced(clamp, " 169,", ""));  // the clamp moved: one vertex fewer
+  refused("v.toml", "fixed-vertex file clamp.bou");
+  write("clamp.bou", clamp);
+  expect_ok("static v.toml --reduced --model m.json --quiet");
+  // Triangle files: the scene names the .node; the .ele beside it is an input as much.
+  write_grid(dir_ / "grid", 2, 1);
+  write("g.toml", beam_scene("grid.node"));
+  expect_ok("precompute g.toml -o m.json --quiet");
+  lists(stvkc("inputs g.toml").output, {"g.toml", "grid.node", "grid.ele"});
+  write("grid.ele", slurp(dir_ / "grid.ele") + "# edited\n");
+  refused("g.toml", "mesh file grid.ele");
+  // A basis file.
+  write_grid(dir_ / "grid", 2, 1);
+  std::string rows;  // rows 0, 1, 6, 7 are the clamped vertices 0 and 3
+  for (int d = 0; d < 12; ++d)
+    rows += (d == 0 || d == 1 || d == 6 || d == 7) ? std::string("0 0\n")
+                                                   : fmt::format("{} {}\n", d, d % 3 + 1);
+  write("u.txt", rows);
+  write("u.toml",
+        replaced(beam_scene("grid.ele"), "linear_modes = 3\nsize = 4\n", "file = \"u.txt\"\n"));
+  expect_ok("precompute u.toml -o m.json --quiet");
+  lists(stvkc("inputs u.toml").output, {"u.toml", "grid.ele", "grid.node", "u.txt"});
+  write("u.txt", replaced(rows, "5 3", "5 4"));
+  refused("u.toml", "basis file u.txt");
+  fs::remove(dir_ / "u.txt");
+  expect_error("static u.toml --reduced --model m.json",
+               {"m.json: precomputed with the basis file u.txt, which is gone; put it back or "
+                "re-run `stvkc precompute u.toml -o m.json`"});
 }
 
 // Work that cannot finish or cannot fit is refused before it starts, naming the limit and the
@@ -683,6 +904,31 @@ TEST_F(BadInput, NamesTheGeneratedCodeCannotTake) {
     expect_error("precompute s.toml -o m.json",
                  {"s.toml:1: name", "already used by the generated code"});
   }
+  // Macros of the standard headers, Eigen and the runtime, from the compiler's -dM -E at build
+  // time (generator/common/list_macro_names.py): each passed and then failed to compile.
+  for (const char* name :
+       {"LONG_MAX", "UINT_MAX", "ENOENT", "EINVAL", "CLOCKS_PER_SEC", "SEEK_SET", "INT64_MAX",
+        "PTRDIFF_MAX", "FP_NAN", "M_E", "EIGEN_PI", "STVK_PORTABLE_KERNELS"}) {
+    write("s.toml", replaced(beam_scene(), "name = \"beam\"", fmt::format("name = \"{}\"", name)));
+    expect_error("precompute s.toml -o m.json",
+                 {"s.toml:1: name",
+                  "is a macro of the standard C or C++ headers, Eigen or the "
+                  "stvk runtime"});
+  }
+  // Look-alikes are no macros.
+  for (const char* name : {"long_max", "M_E2", "Eigen_pi", "stvk_portable_kernels"}) {
+    write("s.toml", replaced(beam_scene(), "name = \"beam\"", fmt::format("name = \"{}\"", name)));
+    expect_ok("precompute s.toml -o m.json --quiet");
+  }
+  write_model();
+  expect_error("generate m.json -o out --name EINVAL",
+               {"--name 'EINVAL' is a macro of the standard C or C++ headers"});
+  expect_error("layout m.json -o l.bin --name M_E", {"--name 'M_E' is a macro"});
+  // A hand-edited model named after one is refused by the model reader.
+  Json h = header();
+  h["name"] = "SEEK_SET";
+  write_header(h);
+  expect_error("layout m.json -o l.bin", {"m.json: name 'SEEK_SET' is a macro"});
   write_model();
   expect_error("generate m.json -o out --name errno",
                {"--name 'errno' is already used by the generated code", "pass another name"});
@@ -733,6 +979,14 @@ TEST_F(BadInput, MessagesWithTheRealCause) {
   // Valid, only scaled: not "rank-deficient" (its mass norm overflowed to inf).
   write("u.txt", basis(1e300, false));
   expect_ok("precompute s.toml -o m.json --quiet");
+  // Kept at that scale (orthonormalize = false), the tables overflow: refused with the cause (it
+  // wrote a model with a non-finite C3, exit 0).
+  const std::string kept = slurp(dir_ / "s.toml");
+  write("s.toml", replaced(kept, "file = \"u.txt\"\n", "file = \"u.txt\"\northonormalize = false\n"));
+  expect_error("precompute s.toml -o m.json",
+               {"s.toml: the reduced table", "is not finite: the basis vectors' mass norms reach",
+                "scale the basis vectors to a mass norm near 1"});
+  write("s.toml", kept);
   // A UTF-8 byte-order mark is an encoding marker, not a first character of the first token.
   write("u.txt", "\xEF\xBB\xBF" + basis(1.0, false));
   write("s.toml", "\xEF\xBB\xBF" + slurp(dir_ / "s.toml"));
@@ -765,6 +1019,31 @@ TEST_F(BadInput, MessagesWithTheRealCause) {
   EXPECT_NE(run.output.find("stvkc report: error: afile: cannot create the report folder"),
             std::string::npos)
       << run.output;
+  // A basis given twice is compared once, with a warning (it ran twice).
+  run = stvkc("report e.toml --bases lma,lma --quiet -o afile");
+  EXPECT_NE(run.output.find("stvkc: warning: report --bases lists lma more than once"),
+            std::string::npos)
+      << run.output;
+}
+
+// The report's sizes are checked against the mesh and the memory before the full-space
+// reference runs (it ran the whole reference first), naming the option the user wrote
+// (it named basis.size, a key the user never wrote).
+TEST_F(BadInput, ReportSizesCheckedBeforeTheReference) {
+  write("r.toml", replaced(beam_scene(), "steps = 5", "steps = 200000"));
+  const auto started = std::chrono::steady_clock::now();
+  expect_error("report r.toml --sizes 3,200 --quiet -o rep",
+               {"r.toml: report --sizes 200 asks for more basis vectors than the 120 free DOFs of "
+                "the mesh; use sizes up to 120"});
+  ::setenv("STVKC_MAX_MEMORY_BYTES", "1000000", 1);
+  expect_error("report r.toml --sizes 3,100 --quiet -o rep",
+               {"r.toml: report --sizes 100: r = 100 needs about", "STVKC_MAX_MEMORY_BYTES"});
+  ::unsetenv("STVKC_MAX_MEMORY_BYTES");
+  // 200,000 full-space steps would take minutes; both refusals came in well under that.
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(),
+            20.0);
+  const Outcome run = stvkc("report r.toml --sizes 3,200 --quiet -o rep");
+  EXPECT_EQ(run.output.find("basis.size"), std::string::npos) << run.output;
 }
 
 // ---- the command line itself -----------------------------------------------------------------

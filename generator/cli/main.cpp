@@ -49,12 +49,10 @@ CLI::Validator whole_number(int min) {
       "");
 }
 
-// stvk/table_layout.hpp's C4 layouts, after `auto` where the renderer may choose one by r.
-std::vector<std::string> c4_layout_names(bool with_auto) {
-  std::vector<std::string> names;
-  if (with_auto) names.emplace_back("auto");
-  for (std::string_view n : stvk::kC4LayoutNames) names.emplace_back(n);
-  return names;
+// The C4 layouts themselves (stvk::kC4LayoutNames), without codegen.c4_layout's chooser `auto`.
+CLI::IsMember one_of_c4_layouts() {
+  return CLI::IsMember(std::vector<std::string>(stvk::kC4LayoutNames.begin(),
+                                                stvk::kC4LayoutNames.end()));
 }
 
 std::vector<std::string> report_basis_names() {
@@ -122,6 +120,21 @@ Command add_precompute(CLI::App& parent) {
       ->type_name("N")
       ->check(whole_number(0));
   c.app->add_flag("--quiet", a->quiet, "no progress on stderr");
+  c.app
+      ->add_option("--depfile", a->depfile,
+                   "also write a Make-style list of every file the model was built from (for a "
+                   "build system: CMake's DEPFILE, Ninja's depfile)")
+      ->type_name("FILE");
+  return c;
+}
+
+Command add_inputs(CLI::App& parent) {
+  auto a = std::make_shared<InputsArgs>();
+  Command c = command(parent, "inputs",
+                      "every file a model of the scene is built from, one path a line (for build "
+                      "systems)",
+                      a, cmd_inputs);
+  add_scene(*c.app, a->scene);
   return c;
 }
 
@@ -148,7 +161,7 @@ Command add_generate(CLI::App& parent) {
       ->type_name("NAME");
   c.app->add_option("--c4-layout", a->c4_layout, "the table form's C4 layout (default: by r)")
       ->type_name("LAYOUT")
-      ->check(CLI::IsMember(c4_layout_names(true)));
+      ->check(one_of(schema::codegen_c4_layout));
   return c;
 }
 
@@ -161,10 +174,12 @@ Command add_layout(CLI::App& parent) {
   c.app->add_option("-o", a->out, "the layout file to write")->type_name("FILE")->required();
   c.app->add_option("--scalar", a->scalar, "the generated code's scalar type")
       ->type_name("SCALAR")
-      ->check(CLI::IsMember({"double", "float"}));
+      ->check(one_of(schema::codegen_scalar));
   c.app->add_option("--c4-layout", a->c4_layout, "the C4 layout (default: no tables)")
       ->type_name("LAYOUT")
-      ->check(CLI::IsMember(c4_layout_names(false)));
+      ->check(one_of_c4_layouts());
+  c.app->add_option("--name", a->name, "the name the code is generated under, to be checked")
+      ->type_name("NAME");
   return c;
 }
 
@@ -298,9 +313,9 @@ int main(int argc, char** argv) {
                        "print the version and exit");
   app.require_subcommand(1);
 
-  const std::vector<Command> commands = {add_modes(app),   add_precompute(app), add_generate(app),
-                                         add_layout(app),  add_report(app),     add_static(app),
-                                         add_simulate(app)};
+  const std::vector<Command> commands = {add_modes(app),    add_precompute(app), add_inputs(app),
+                                         add_generate(app), add_layout(app),     add_report(app),
+                                         add_static(app),   add_simulate(app)};
 
   for (const Command& c : commands) c.app->group("Commands");
   // Set after the commands, which would inherit it: their help ends with their options.

@@ -4,6 +4,7 @@
 #include <memory>
 #include <vector>
 
+#include "common/inputs_read.hpp"
 #include "fem/loads.hpp"
 #include "fem/sparse_spd_factor.hpp"
 #include "fem/stvk_fem.hpp"
@@ -23,6 +24,7 @@ struct Problem {
   struct Seconds {
     double read_and_check = 0, assembly = 0, factorization = 0;
   } seconds;
+  std::vector<InputRecord> inputs;  // the files make_problem read (mesh, .bou, ...), as read
   const Mesh& mesh() const { return fem->mesh(); }
 };
 

@@ -2,9 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <string_view>
+#include <utility>
 #include <filesystem>
 
+#include "common/error.hpp"
 #include "common/seconds_since.hpp"
 #include "common/sha256.hpp"
 #include "mesh/mesh_io.hpp"
@@ -25,6 +30,46 @@ std::string relative_scene_path(const std::filesystem::path& scene) {
   const std::filesystem::path rel = scene.lexically_proximate(std::filesystem::current_path());
   if (rel.is_relative() && !rel.empty() && *rel.begin() != "..") return rel.generic_string();
   return scene.filename().generic_string();
+}
+
+// Every file that shaped the model, relative to the scene's folder as mesh_file is (a model
+// moves with its scene): the scene, then what make_problem and the basis read, in that order.
+std::vector<InputRecord> model_inputs(const Problem& p, const Basis& basis,
+                                      const std::string& scene_sha256) {
+  namespace fs = std::filesystem;
+  std::vector<InputRecord> all;
+  std::error_code ec;
+  const fs::path scene = fs::absolute(p.scene.file, ec).lexically_normal();
+  if (!scene_sha256.empty()) all.push_back({scene, "scene file", scene_sha256});
+  merge_inputs(all, p.inputs);
+  merge_inputs(all, basis.inputs);
+  for (InputRecord& f : all) f.path = f.path.lexically_relative(scene.parent_path());
+  return all;
+}
+
+// Tables that overflowed (a basis kept at a huge scale: C3 grows as its cube, C4 as its fourth
+// power) used to be written as a model with exit 0; the cause is the scale, so say so.
+void check_finite_tables(const ReducedModel& m, const Eigen::MatrixXd& U_free, const Fem& fem,
+                         const std::string& scene) {
+  const std::pair<const char*, bool> tables[] = {{"K0", m.K0.allFinite()},
+                                                 {"C3", m.C3.allFinite()},
+                                                 {"C4", m.C4.allFinite()},
+                                                 {"M", m.M.allFinite()}};
+  for (const auto& [name, finite] : tables) {
+    if (finite) continue;
+    const SparseMatrix M = fem.mass();
+    double largest = 0.0;
+    for (Eigen::Index k = 0; k < U_free.cols(); ++k)
+      largest = std::max(largest, std::sqrt(U_free.col(k).dot(M * U_free.col(k))));
+    fail(
+        "{}: the reduced table {} is not finite: the basis vectors' mass norms reach {:.3g}, "
+        "and {} grows with the basis scale ({}), past the range of a double; scale the basis "
+        "vectors to a mass norm near 1, or let basis.orthonormalize = true do it",
+        scene, name, largest, name,
+        std::string_view(name) == "C4" ? "as its fourth power"
+        : std::string_view(name) == "C3" ? "as its cube"
+                                         : "as its square");
+  }
 }
 
 }  // namespace
@@ -55,6 +100,7 @@ ReducedModel reduce(const Problem& p, const Basis& basis, const PrecomputeOption
     m.M = basis.U.transpose() * (M * basis.U);
     m.M = 0.5 * (m.M + m.M.transpose()).eval();
   }
+  check_finite_tables(m, basis.U, fem, p.scene.file.string());
   for (const NodalLoad& load : p.loads) {
     ReducedLoad rl;
     rl.kind = load.kind;
@@ -77,6 +123,7 @@ ReducedModel reduce(const Problem& p, const Basis& basis, const PrecomputeOption
       p.scene.mesh_file.lexically_relative(p.scene.file.parent_path()).generic_string();
   m.provenance.mesh_sha256 = mesh_sha256(p.scene.mesh_file);
   m.provenance.tool_version = STVKC_VERSION;
+  m.provenance.inputs = model_inputs(p, basis, m.provenance.scene_sha256);
   return m;
 }
 
@@ -91,6 +138,7 @@ ReducedModel precompute(const Problem& p, const PrecomputeOptions& options,
         p.K0_factor ? p.K0_factor->factor_bytes() : 0.0);
   BasisOptions bo;
   bo.progress = options.progress;
+  bo.snapshots = options.snapshots;
   const Basis basis = build_basis(p, bo);
   if (timings) {
     timings->basis_seconds = seconds_since(t0);

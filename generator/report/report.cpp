@@ -7,19 +7,26 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stvk/central_difference.hpp>
 #include <stvk/safe_newmark.hpp>
 
 #include "common/error.hpp"
+#include "common/warning.hpp"
+#include "fem/inverted_elements.hpp"
 #include "fem/problem.hpp"
+#include "reduced/coefficients.hpp"
 #include "reduced/precompute.hpp"
 #include "reduced/projected_model.hpp"
 #include "reduced/reference_evaluator.hpp"
 #include "report/compiled_solver.hpp"
+#include "report/trajectory_errors.hpp"
 #include "scene/scene_toml.hpp"
 #include "sim/full_newmark.hpp"
+#include "sim/inversion_check.hpp"
 #include "sim/reduced_simulation.hpp"
 #include "sim/static_solve.hpp"
+#include "sim/training_snapshots.hpp"
 
 namespace stvkc {
 
@@ -67,46 +74,47 @@ StepCost step_cost(const Model& model, const ReducedModel& m, int steps) {
   return c;
 }
 
-struct Errors {
-  double euclid = kNaN, mass = kNaN;
-};
-
-// max_t ‖U q_t − u_t‖ / max_t ‖u_t‖ in the Euclidean and the mass norm, over the steps both ran.
-Errors trajectory_errors(const Eigen::MatrixXd& U, const Eigen::MatrixXd& q,
-                         const Eigen::MatrixXd& full, const SparseMatrix& M) {
-  const Eigen::Index n = std::min(q.cols(), full.cols());
-  const Eigen::MatrixXd e = U * q.leftCols(n) - full.leftCols(n);
-  const Eigen::MatrixXd Me = M * e, Mu = M * full;
-  double num = 0, den = 0, num_m = 0, den_m = 0;
-  for (Eigen::Index t = 0; t < full.cols(); ++t) {
-    den = std::max(den, full.col(t).norm());
-    den_m = std::max(den_m, std::sqrt(std::max(0.0, full.col(t).dot(Mu.col(t)))));
-  }
-  for (Eigen::Index t = 0; t < n; ++t) {
-    num = std::max(num, e.col(t).norm());
-    num_m = std::max(num_m, std::sqrt(std::max(0.0, e.col(t).dot(Me.col(t)))));
-  }
-  return {den > 0 ? num / den : 0.0, den_m > 0 ? num_m / den_m : 0.0};
+// The smallest k whose k vectors and their k(k+1)/2 derivatives cover `size`.
+int with_derivatives_for(int size) {
+  int k = 1;
+  while (k + k * (k + 1) / 2 < size) ++k;
+  return k;
 }
 
 Scene scene_for_basis(Scene scene, const std::string& basis, int size) {
   scene.basis.file.reset();
   scene.basis.size = size;
-  if (basis == "lma") {
+  const std::optional<std::filesystem::path> training = scene.basis.training_scene;
+  scene.basis.kind = "modes";
+  scene.basis.training_scene.reset();
+  if (basis == "ritz" || basis == "ritzd") {
+    scene.basis.kind = "ritz";
+    scene.basis.load_vectors = false;  // the Ritz vectors start from the load responses
+    scene.basis.modal_derivatives = basis == "ritzd";
+    scene.basis.ritz_vectors = basis == "ritzd" ? with_derivatives_for(size) : size;
+  } else if (basis == "pod") {
+    if (!training)
+      fail(
+          "{}: --bases pod needs basis.training_scene in the scene's [basis] table (with "
+          "kind = \"pod\"): the scene whose full-space run gives the snapshots",
+          scene.file.string());
+    scene.basis.kind = "pod";
+    scene.basis.modal_derivatives = false;
+    scene.basis.load_vectors = false;
+    scene.basis.training_scene = training;
+  } else if (basis == "lma") {
     scene.basis.modal_derivatives = false;
     scene.basis.linear_modes = size;
   } else if (basis == "md" || basis == "mdl") {
     scene.basis.modal_derivatives = true;
     scene.basis.load_vectors = basis == "mdl";
     // Enough modes that modes + derivatives cover the largest size.
-    while (scene.basis.linear_modes +
-               scene.basis.linear_modes * (scene.basis.linear_modes + 1) / 2 <
-           size)
-      ++scene.basis.linear_modes;
+    scene.basis.linear_modes = std::max(scene.basis.linear_modes, with_derivatives_for(size));
   } else {
     fail(
-        "report: unknown basis '{}'; use lma (linear modes), md (modes + modal derivatives) or "
-        "mdl (modes, derivatives and load vectors)",
+        "report: unknown basis '{}'; use lma (linear modes), md (modes + modal derivatives), "
+        "mdl (modes, derivatives and load vectors), ritz (load-dependent Ritz vectors), ritzd "
+        "(Ritz vectors + derivatives) or pod (POD of the scene's basis.training_scene)",
         basis);
   }
   return scene;
@@ -122,11 +130,20 @@ ReportResult run_report(const ReportOptions& o) {
   if (o.sizes.empty()) fail("report: --sizes is empty");
   const Scene scene = read_scene(o.scene);
   const int max_r = *std::max_element(o.sizes.begin(), o.sizes.end());
-  const Problem full_problem = make_problem(scene);
-  const Fem& fem = *full_problem.fem;
-  const SparseMatrix M_all = fem.mass_all_dofs();
   const int steps = scene.integrator.steps;
   if (steps < 10) fail("{}: the report needs integrator.steps >= 10", o.scene.string());
+  const Problem full_problem = make_problem(scene);
+  const Fem& fem = *full_problem.fem;
+  // Before the full-space reference, which can take minutes: a size the mesh cannot hold, or
+  // whose tables cannot fit, named by the option the user wrote.
+  if (max_r > fem.num_free())
+    fail(
+        "{}: report --sizes {} asks for more basis vectors than the {} free DOFs of the mesh; "
+        "use sizes up to {}",
+        o.scene.string(), max_r, fem.num_free(), fem.num_free());
+  check_coefficient_memory(max_r, fem.mesh().num_dofs(),
+                           fmt::format("{}: report --sizes {}", o.scene.string(), max_r));
+  const SparseMatrix M_all = fem.mass_all_dofs();
 
   ReportResult res;
   res.scene_name = scene.name;
@@ -147,14 +164,26 @@ ReportResult run_report(const ReportOptions& o) {
   StaticOptions so;
   so.progress = false;
   so.tolerance = scene.integrator.tolerance;
-  const Eigen::VectorXd static_full =
-      solve_static(fem, external_force(full_problem.loads, 0.0, fem.mesh().num_dofs()), so).u;
+  // A static solve that fails (a load past buckling) empties its column, with the reason; the
+  // trajectories are still worth comparing.
+  Eigen::VectorXd static_full;
+  try {
+    static_full =
+        solve_static(fem, external_force(full_problem.loads, 0.0, fem.mesh().num_dofs()), so).u;
+    judge_inverted(inverted_elements(fem, static_full), fem.dim(), o.scene.string(),
+                   "the full-space static solution");
+  } catch (const Error& e) {
+    res.static_failure = fmt::format("the full-space static solve failed: {}", e.what());
+    warn("{}: {}; the report leaves the static error column empty", o.scene.string(),
+         res.static_failure);
+  }
   ReportRow full_row;
   full_row.method = "full space";
   full_row.r = fem.num_free();
   full_row.precompute_seconds = full_row.compile_seconds = kNaN;
   full_row.step_us = full_step_us;
   full_row.speedup = 1.0;
+  if (static_full.size() == 0) full_row.static_error = kNaN;
   full_row.mean_newton =
       static_cast<double>(fs_stats.newton_iterations) / std::max(1, fs_stats.steps);
   res.rows.push_back(full_row);
@@ -194,6 +223,7 @@ ReportResult run_report(const ReportOptions& o) {
     note(o.progress, fmt::format("basis {}: precompute at r = {}", basis, max_r));
     PrecomputeOptions po;
     po.progress = o.progress;
+    add_training_snapshots(p, po);
     PrecomputeTimings timings;
     const ReducedModel big = precompute(p, po, &timings);
     const double precompute_s = timings.basis_seconds + timings.coefficient_seconds;
@@ -214,13 +244,21 @@ ReportResult run_report(const ReportOptions& o) {
       const int r = sizes[k];
       const ReducedModel& m = models[k];
       const CompiledSolver& solver = solvers[k];
-      const Eigen::VectorXd static_red = m.U * solve_reduced_static(m);
-      const double static_err =
-          (static_red - static_full).norm() / std::max(static_full.norm(), 1e-300);
+      double static_err = kNaN;
+      if (static_full.size() > 0) {
+        try {
+          const Eigen::VectorXd static_red = m.U * solve_reduced_static(m);
+          static_err = (static_red - static_full).norm() / std::max(static_full.norm(), 1e-300);
+        } catch (const Error& e) {
+          warn("{}: basis {}, r = {}: {}; its static error is left empty", o.scene.string(),
+               basis, r, e.what());
+        }
+      }
 
       note(o.progress, fmt::format("basis {}, r = {}: run", basis, r));
       const SolverRun run = run_solver(solver, r, steps);
-      const Errors err = trajectory_errors(m.U, run.q, full, M_all);
+      const TrajectoryErrors err = trajectory_errors(m.U, run.q, full, M_all);
+      const TrajectoryErrors bound = subspace_bound(m.U, full, M_all);
       ReportRow g;
       g.method = fmt::format("generated ({})", solver.form);
       g.basis = basis;
@@ -231,6 +269,8 @@ ReportResult run_report(const ReportOptions& o) {
       g.speedup = full_step_us / run.median_step_us;
       g.trajectory_error = err.euclid;
       g.trajectory_error_mass = err.mass;
+      g.bound = bound.euclid;
+      g.bound_mass = bound.mass;
       g.static_error = static_err;
       g.fallbacks = run.fallbacks;
       g.diverged_at = run.diverged_at;
@@ -244,7 +284,8 @@ ReportResult run_report(const ReportOptions& o) {
       ReducedSimStats rs = simulate_reduced(
           m, [&](int step, double, const Eigen::VectorXd& q) { q_ref.col(step) = q; }, false,
           false);
-      const Errors ref_err = trajectory_errors(m.U, q_ref.leftCols(rs.steps + 1), full, M_all);
+      const TrajectoryErrors ref_err =
+          trajectory_errors(m.U, q_ref.leftCols(rs.steps + 1), full, M_all);
       ReportRow e = g;
       e.method = "reference evaluator";
       e.compile_seconds = kNaN;
