@@ -111,8 +111,10 @@ def runtime_header():
             names = s.enumerated
             lines += [f"// {s.key}" + (f", but for {s.chooser}" if s.chooser else ""),
                       f"enum class {s.enum} {{ {', '.join(names)} }};",
+                      # One name a line, with a trailing comma: clang-format's own layout.
                       f"inline constexpr std::array<std::string_view, {len(names)}> "
-                      f"k{s.enum}Names = {{{', '.join(map(quoted, names))}}};", ""]
+                      f"k{s.enum}Names = {{"]
+            lines += [f"    {quoted(n)}," for n in names] + ["};", ""]
     for s in runtime:
         if s.type == "choice":
             lines += [f"// {s.key}", f"enum class {camel(s.member)} {{ {', '.join(s.values)} }};",

@@ -291,7 +291,8 @@ TEST_F(BadInput, MaterialBeyondDoublePrecision) {
 // dt so small that Newmark's 1/(beta dt^2) overflows: the message says so, not "reduce dt".
 TEST_F(BadInput, TimeStepBeyondDoublePrecision) {
   write("s.toml", replaced(beam_scene(), "steps = 5", "steps = 5\ndt = 1e-200"));
-  for (const char* command : {"simulate s.toml --full -o t.csv", "simulate s.toml --reduced -o t.csv"})
+  for (const char* command :
+       {"simulate s.toml --full -o t.csv", "simulate s.toml --reduced -o t.csv"})
     expect_error(command, {"s.toml:15: integrator.dt = 1e-200: too small for double precision",
                            "use a dt above 3e-153 s"});
   write("s.toml", replaced(beam_scene(), "steps = 5", "steps = 5\ndt = 1e-150"));
@@ -313,8 +314,8 @@ TEST_F(BadInput, RigidMotionsAreJudgedFromTheGeometry) {
                 "fix at least three vertices, not on one line, of every connected part"});
   // One vertex in 2D: two free (a rotation is one, about the vertex); the advice is the 2D one.
   write("one.toml", replaced(beam_scene(), "box = { x_max = 0.0 }", "vertices = [0]"));
-  expect_error("modes one.toml", {"keeps 1 rigid motion free",
-                                  "fix at least two vertices of every connected part"});
+  expect_error("modes one.toml",
+               {"keeps 1 rigid motion free", "fix at least two vertices of every connected part"});
   // A 1 m bar 10 µm thick in 100 × 1 cells, clamped at x = 0.
   std::string node = "202 2 0 0\n", ele = "200 3 0\n";
   for (int j = 0; j <= 1; ++j)
@@ -757,9 +758,9 @@ TEST_F(BadInput, ModelPayloadEditedByHand) {
   std::memcpy(&edited[at("U") + sizeof(double) * static_cast<size_t>(fixed) * r], &half,
               sizeof half);
   write_payload(edited);
-  expect_model_error({fmt::format("m.json: array 'U' has the non-zero entry 0.5 at fixed DOF {}",
-                                  fixed),
-                      "a clamped vertex would move"});
+  expect_model_error(
+      {fmt::format("m.json: array 'U' has the non-zero entry 0.5 at fixed DOF {}", fixed),
+       "a clamped vertex would move"});
   edited = payload;
   std::fill_n(&edited[at("K0")], sizeof(double) * r * r, '\0');
   write_payload(edited);
@@ -982,7 +983,8 @@ TEST_F(BadInput, MessagesWithTheRealCause) {
   // Kept at that scale (orthonormalize = false), the tables overflow: refused with the cause (it
   // wrote a model with a non-finite C3, exit 0).
   const std::string kept = slurp(dir_ / "s.toml");
-  write("s.toml", replaced(kept, "file = \"u.txt\"\n", "file = \"u.txt\"\northonormalize = false\n"));
+  write("s.toml",
+        replaced(kept, "file = \"u.txt\"\n", "file = \"u.txt\"\northonormalize = false\n"));
   expect_error("precompute s.toml -o m.json",
                {"s.toml: the reduced table", "is not finite: the basis vectors' mass norms reach",
                 "scale the basis vectors to a mass norm near 1"});

@@ -434,10 +434,10 @@ TEST_F(MeshFiles, VegSeveralMaterialsNoRegion) {
                          "*REGION, so every element gets the first, 'soft' (noregion.veg:17)"),
             std::string::npos)
       << warning;
-  // The materials in an include: the warning cites the include's own line (the material's ENU line), with its name (it
-  // cited the including file with the included one's line number).
-  write("mats.veg", text.substr(text.find("*MATERIAL"),
-                                text.find("*SET") - text.find("*MATERIAL")));
+  // The materials in an include: the warning cites the include's own line (the material's ENU
+  // line), with its name (it cited the including file with the included one's line number).
+  write("mats.veg",
+        text.substr(text.find("*MATERIAL"), text.find("*SET") - text.find("*MATERIAL")));
   write("withinclude.veg", text.substr(0, text.find("*MATERIAL")) + "*INCLUDE mats.veg\n");
   testing::internal::CaptureStderr();
   read_mesh(dir_ / "withinclude.veg", "withinclude.veg");

@@ -206,8 +206,8 @@ TEST_F(OutputClobber, DivergedFullRunKeepsTheEarlierTrajectory) {
   scene("explicit.toml", 200, "beta = 0.0\n", 0.001);
   scene("gamma.toml", 200, "gamma = 0.1\n", 0.001);
   std::ofstream(dir_ / "t.csv") << "earlier\n";
-  for (const char* command :
-       {"simulate explicit.toml --full --quiet -o t.csv", "simulate gamma.toml --full --quiet -o t.csv"}) {
+  for (const char* command : {"simulate explicit.toml --full --quiet -o t.csv",
+                              "simulate gamma.toml --full --quiet -o t.csv"}) {
     const auto [code, err] = run(command);
     EXPECT_EQ(code, 1) << command << ": " << err;
     EXPECT_NE(err.find("the full-space simulation diverged at step"), std::string::npos) << err;

@@ -47,9 +47,9 @@ TEST(RigidMotions, ThreeVerticesNotOnOneLineHoldA3dPart) {
   EXPECT_EQ(free_motions(box, all_components(box, {id(0, 0, 0)})), 3);
   EXPECT_EQ(free_motions(box, all_components(box, {id(0, 0, 0), id(0, 0, 1)})), 1);
   // Four vertices on the line x = 0, y = 0 … 3 of them along x: still the rotation about it.
-  EXPECT_EQ(free_motions(box, all_components(box, {id(0, 0, 0), id(1, 0, 0), id(2, 0, 0),
-                                                   id(3, 0, 0)})),
-            1);
+  EXPECT_EQ(
+      free_motions(box, all_components(box, {id(0, 0, 0), id(1, 0, 0), id(2, 0, 0), id(3, 0, 0)})),
+      1);
   EXPECT_EQ(free_motions(box, all_components(box, {id(0, 0, 0), id(0, 0, 1), id(0, 1, 0)})), 0);
   const auto free = free_rigid_motion(box, all_components(box, {id(0, 0, 0), id(0, 0, 1)}));
   ASSERT_TRUE(free);

@@ -2,8 +2,9 @@
 //
 // It is the list `stvkc precompute` records in provenance.inputs, found the same way: the
 // readers note each file they read (common/inputs_read.hpp), so the scene, its mesh, a TetGen
-// .ele, .veg includes, .bou files, a basis file and a POD training scene are listed without a second reading of the
-// scene's rules. The renderer's `--plan` asks for it before there is a model to read it from.
+// .ele, .veg includes, .bou files, a basis file and a POD training scene are listed without a
+// second reading of the scene's rules. The renderer's `--plan` asks for it before there is a model
+// to read it from.
 #include <fmt/format.h>
 
 #include "basis/build_basis.hpp"

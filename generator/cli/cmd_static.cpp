@@ -2,9 +2,9 @@
 #include <fmt/format.h>
 
 #include "cli/commands.hpp"
+#include "fem/inverted_elements.hpp"
 #include "fem/problem.hpp"
 #include "reduced/reduced_model.hpp"
-#include "fem/inverted_elements.hpp"
 #include "sim/inversion_check.hpp"
 #include "sim/load_problem.hpp"
 #include "sim/reduced_simulation.hpp"

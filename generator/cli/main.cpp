@@ -51,8 +51,8 @@ CLI::Validator whole_number(int min) {
 
 // The C4 layouts themselves (stvk::kC4LayoutNames), without codegen.c4_layout's chooser `auto`.
 CLI::IsMember one_of_c4_layouts() {
-  return CLI::IsMember(std::vector<std::string>(stvk::kC4LayoutNames.begin(),
-                                                stvk::kC4LayoutNames.end()));
+  return CLI::IsMember(
+      std::vector<std::string>(stvk::kC4LayoutNames.begin(), stvk::kC4LayoutNames.end()));
 }
 
 std::vector<std::string> report_basis_names() {

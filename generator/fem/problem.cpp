@@ -78,9 +78,9 @@ Problem make_problem(Scene scene) {
     if (!K0.coeffs().allFinite() || !M.coeffs().allFinite() || !within(Kd) || !within(Md)) {
       const Material& m = em.materials.front();
       const auto span = [](const SparseMatrix& A, const Eigen::VectorXd& d) {
-        return A.coeffs().allFinite() ? fmt::format("spans [{:.3g}, {:.3g}]", d.minCoeff(),
-                                                    d.maxCoeff())
-                                      : std::string("is not finite");
+        return A.coeffs().allFinite()
+                   ? fmt::format("spans [{:.3g}, {:.3g}]", d.minCoeff(), d.maxCoeff())
+                   : std::string("is not finite");
       };
       fail(
           "{}: the material's numbers overflow or underflow double precision: the stiffness "

@@ -12,10 +12,10 @@
 namespace stvkc {
 
 struct FreeRigidMotion {
-  int vertex = 0;             // the part's lowest vertex
-  int part_vertices = 0;      // vertices in the part
-  int fixed_vertices = 0;     // of them, vertices with a fixed DOF
-  int free_motions = 0;       // rigid motions the constraints leave free (1 to 3 in 2D, 1 to 6)
+  int vertex = 0;          // the part's lowest vertex
+  int part_vertices = 0;   // vertices in the part
+  int fixed_vertices = 0;  // of them, vertices with a fixed DOF
+  int free_motions = 0;    // rigid motions the constraints leave free (1 to 3 in 2D, 1 to 6)
 };
 
 // fixed: sorted fixed DOFs (dim * vertex + component). The first part with a free rigid motion.

@@ -136,9 +136,10 @@ class VegReader {
       // `*VERTICES junk` was read as *VERTICES.
       if ((keyword == "*VERTICES" || keyword == "*ELEMENTS" || keyword == "*REGION") &&
           line.size() != 1)
-        line.error(fmt::format("{} stands alone on its line, found '{}' after it; put the "
-                               "section's data on the lines that follow",
-                               line[0], line[1]));
+        line.error(
+            fmt::format("{} stands alone on its line, found '{}' after it; put the "
+                        "section's data on the lines that follow",
+                        line[0], line[1]));
       if (keyword == "*VERTICES") {
         read_vertices(line);
       } else if (keyword == "*ELEMENTS") {
@@ -397,8 +398,7 @@ class VegReader {
         warn(
             "{}: the file defines {} materials but no *REGION, so every element gets the first, "
             "'{}' ({}), as Vega does; add a *REGION to give the others elements",
-            text_.root_name(), materials_.size(), materials_[0].name,
-            material_lines_[0].where());
+            text_.root_name(), materials_.size(), materials_[0].name, material_lines_[0].where());
       mesh.element_material.assign(ne, 0);
       return;
     }

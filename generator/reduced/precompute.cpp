@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <string_view>
 #include <utility>
-#include <filesystem>
 
 #include "common/error.hpp"
 #include "common/seconds_since.hpp"
@@ -66,7 +66,7 @@ void check_finite_tables(const ReducedModel& m, const Eigen::MatrixXd& U_free, c
         "and {} grows with the basis scale ({}), past the range of a double; scale the basis "
         "vectors to a mass norm near 1, or let basis.orthonormalize = true do it",
         scene, name, largest, name,
-        std::string_view(name) == "C4" ? "as its fourth power"
+        std::string_view(name) == "C4"   ? "as its fourth power"
         : std::string_view(name) == "C3" ? "as its cube"
                                          : "as its square");
   }

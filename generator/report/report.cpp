@@ -250,8 +250,8 @@ ReportResult run_report(const ReportOptions& o) {
           const Eigen::VectorXd static_red = m.U * solve_reduced_static(m);
           static_err = (static_red - static_full).norm() / std::max(static_full.norm(), 1e-300);
         } catch (const Error& e) {
-          warn("{}: basis {}, r = {}: {}; its static error is left empty", o.scene.string(),
-               basis, r, e.what());
+          warn("{}: basis {}, r = {}: {}; its static error is left empty", o.scene.string(), basis,
+               r, e.what());
         }
       }
 

@@ -42,9 +42,8 @@ std::string report_markdown(const ReportResult& res) {
         row.method == "full space" ? "0 (reference)" : cell(row.trajectory_error, "{:.2e}"),
         row.method == "full space" ? "0" : cell(row.trajectory_error_mass, "{:.2e}"),
         cell(row.bound, "{:.2e}"), cell(row.bound_mass, "{:.2e}"),
-        row.method == "full space" && res.static_failure.empty()
-            ? "0"
-            : cell(row.static_error, "{:.2e}"),
+        row.method == "full space" && res.static_failure.empty() ? "0"
+                                                                 : cell(row.static_error, "{:.2e}"),
         cell(row.mean_newton, "{:.3g}"), row.fallbacks,
         row.diverged_at >= 0 ? fmt::format(" (diverged at step {})", row.diverged_at) : "");
   }

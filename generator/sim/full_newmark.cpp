@@ -83,8 +83,8 @@ FullSimStats simulate_full(const Fem& fem, const std::vector<NodalLoad>& loads, 
   double lambda_max = 0.0;
   if (in.beta == 0.0) {
     lambda_max = largest_eigenvalue(K, M);
-    warn_beyond_explicit_limit(scene.file.string(),
-                               fmt::format("the mesh ({} free DOFs)", n), in.dt, lambda_max);
+    warn_beyond_explicit_limit(scene.file.string(), fmt::format("the mesh ({} free DOFs)", n),
+                               in.dt, lambda_max);
   }
   // The reduced steppers' divergence rule (stvk/energy_budget.hpp): the total energy against the
   // initial energy plus the loads' work, with the runtime's default factor.

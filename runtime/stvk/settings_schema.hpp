@@ -10,7 +10,11 @@ namespace stvk {
 
 // codegen.c4_layout, but for auto
 enum class C4Layout { full, packed_triangle, symmetric };
-inline constexpr std::array<std::string_view, 3> kC4LayoutNames = {"full", "packed_triangle", "symmetric"};
+inline constexpr std::array<std::string_view, 3> kC4LayoutNames = {
+    "full",
+    "packed_triangle",
+    "symmetric",
+};
 
 // integrator.on_failure
 enum class OnFailure { keep, retry, substep };
