@@ -2,7 +2,10 @@
 # The test suite under AddressSanitizer and UndefinedBehaviorSanitizer: CMakePresets.json's asan
 # preset (build-asan/, -O1 -g, no -march=native, no benchmarks), built and run with ctest. -O1, as
 # the sanitizers' own documentation advises: the ASan build is most of CI's time, and -O2 compiled
-# its slowest file (test_table_kernel.cpp) in 250 s against -O1's 153 s.
+# its slowest file (test_table_kernel.cpp) in 250 s against -O1's 153 s. At -O1 with the
+# sanitizers g++ 12 warns -Wmaybe-uninitialized inside libstdc++'s <regex> (std::function moves
+# of _NFA states, in each of the three files that use it), so the preset turns that one warning
+# off; the default build keeps it.
 # Any sanitizer report fails the test it happens in. JOBS overrides the parallelism.
 #   scripts/test_sanitizers.sh          the whole suite
 #   scripts/test_sanitizers.sh --ci     all but the three tests that only drive outside compilers

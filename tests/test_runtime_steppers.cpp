@@ -28,9 +28,14 @@ void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
   if (counting) ++allocations;
   return std::malloc(n ? n : 1);
 }
+// g++ 12 at -O1 (the asan preset) inlines these into gtest's factories and then takes the free of
+// what its operator new returned for a mismatch; every new above is malloc, so the pairing holds.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace {
 
