@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -332,7 +333,9 @@ TEST_F(BadInput, RigidMotionsAreJudgedFromTheGeometry) {
 }
 
 // A static solution with inverted elements: a warning with the count, exit 0 (the 3D beam under
-// 1e4 g converged to 37 of its 60 tetrahedra inverted with no word).
+// 1e4 g converged to 37 of its 60 tetrahedra inverted with no word). Which inside-out equilibrium
+// Newton finds under such a load depends on the last bits of the arithmetic (58 of 60 in the
+// -O1 sanitizer build), so the count is checked to be some but not all.
 TEST_F(BadInput, StaticSolutionWithInvertedElementsIsCounted) {
   const std::string beam3d = (kSource / "examples/cantilever_3d/refine/beam_n1.msh").string();
   write("g.toml", replaced(replaced(beam_scene(beam3d), "acceleration = [0.0, -9.81]",
@@ -340,8 +343,12 @@ TEST_F(BadInput, StaticSolutionWithInvertedElementsIsCounted) {
                            "box = { x_max = 0.0 }", "group = \"clamp\""));
   const Outcome run = stvkc("static g.toml --full --quiet -o u.csv");
   EXPECT_TRUE(run.exited && run.status == 0) << run.output;
-  EXPECT_NE(run.output.find("stvkc: warning: g.toml: the static solution inverts 37 of 60 "
-                            "tetrahedra (det F <= 0)"),
+  const std::string said = "stvkc: warning: g.toml: the static solution inverts ";
+  const std::size_t at = run.output.find(said);
+  ASSERT_NE(at, std::string::npos) << run.output;
+  const int count = std::atoi(run.output.c_str() + at + said.size());
+  EXPECT_TRUE(count > 0 && count < 60) << run.output;
+  EXPECT_NE(run.output.find(fmt::format("inverts {} of 60 tetrahedra (det F <= 0)", count)),
             std::string::npos)
       << run.output;
 }

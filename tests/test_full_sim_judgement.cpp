@@ -2,6 +2,7 @@
 // counted, a warning when some are, an error when all are; the explicit limit of the mesh that the
 // divergence message cites is the dense eigensolver's. The runs that diverge (central differences
 // past the limit, gamma = 0.1) are in test_output_clobber.cpp, through stvkc, with their output.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -70,8 +71,9 @@ TEST(FullSimJudgement, InvertedElementsAreCountedAndJudged) {
 }
 
 // The probe on the box: under 1e4 g Newton converges (its residual is met) to a state in
-// which 17 of the 30 tetrahedra are inverted (measured); the solver's success says nothing about
-// that, the count does, and the judgment is a warning with it.
+// which some of the 30 tetrahedra are inverted (17 in the default build, 23 in the -O1 sanitizer
+// build: which inside-out equilibrium it finds depends on the last bits); the solver's success
+// says nothing about that, the count does, and the judgment is a warning with it.
 TEST(FullSimJudgement, StaticSolveUnderAHugeLoadConvergesInsideOut) {
   const Mesh mesh = testing::box_mesh(5, 1, 1, 1.0, 0.2, 0.2, 0.0);
   const StvkFem<3> fem(mesh, testing::soft_material(), clamp_x0(mesh));
@@ -84,10 +86,12 @@ TEST(FullSimJudgement, StaticSolveUnderAHugeLoadConvergesInsideOut) {
   ASSERT_NO_THROW(st = solve_static(fem, f, o));
   const InvertedElements inverted = inverted_elements(fem, st.u);
   EXPECT_LT(st.relative_residual, 1e-8);
-  EXPECT_EQ(inverted.count, 17);
+  EXPECT_GT(inverted.count, 0);
+  EXPECT_LT(inverted.count, 30);
   ::testing::internal::CaptureStderr();
   EXPECT_NO_THROW(judge_inverted(inverted, 3, "box.toml", "the static solution"));
-  EXPECT_NE(::testing::internal::GetCapturedStderr().find("inverts 17 of 30 tetrahedra"),
+  EXPECT_NE(::testing::internal::GetCapturedStderr().find(
+                fmt::format("inverts {} of 30 tetrahedra", inverted.count)),
             std::string::npos);
 }
 
