@@ -12,6 +12,11 @@ endif()
 option(STVKC_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(STVKC_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(STVKC_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; see scripts/fuzz.sh)" OFF)
+# Eigen, fmt and GoogleTest parsed once per target family instead of once per file
+# (generator/precompiled.hpp, tests/precompiled.hpp): a first build is what scripts/demo.sh and
+# every CI stage wait for. The fuzz preset builds without, so one build still checks that every
+# file includes what it uses.
+option(STVKC_PCH "Precompile the external headers the generator and the tests share" ON)
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)

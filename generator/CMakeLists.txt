@@ -17,6 +17,19 @@ foreach(_stage IN LISTS STVKC_STAGES)
   set(STVKC_STAGE_INCLUDE_${_stage} "${_root}")
 endforeach()
 
+# stvkc_use_precompiled(<target>): precompiled.hpp, built once for stvkc_mesh (the first stage
+# with Eigen) and reused by every later stage and the CLI, which compile with the same flags.
+# common, which does not use Eigen, is left without it.
+function(stvkc_use_precompiled target)
+  if(NOT STVKC_PCH OR target STREQUAL "stvkc_common")
+    return()
+  elseif(target STREQUAL "stvkc_mesh")
+    target_precompile_headers(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/precompiled.hpp)
+  else()
+    target_precompile_headers(${target} REUSE_FROM stvkc_mesh)
+  endif()
+endfunction()
+
 # stvkc_add_stage(<stage> [PUBLIC ...] [PRIVATE ...]): the library stvkc_<stage> from
 # <stage>/*.cpp, with the stage's include root; the arguments go to target_link_libraries.
 set(STVKC_STAGE_LIBRARIES)
@@ -26,6 +39,7 @@ function(stvkc_add_stage stage)
   target_include_directories(stvkc_${stage} PUBLIC
                              $<BUILD_INTERFACE:${STVKC_STAGE_INCLUDE_${stage}}>)
   target_link_libraries(stvkc_${stage} ${ARGN})
+  stvkc_use_precompiled(stvkc_${stage})
   set(STVKC_STAGE_LIBRARIES ${STVKC_STAGE_LIBRARIES} stvkc_${stage} PARENT_SCOPE)
 endfunction()
 
@@ -102,5 +116,6 @@ file(GLOB STVKC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.
 add_executable(stvkc ${STVKC_CLI_SOURCES})
 target_include_directories(stvkc PRIVATE ${STVKC_STAGE_INCLUDE_cli})
 target_link_libraries(stvkc PRIVATE stvkc_report stvkc_sim stvkc_model stvkc_basis CLI11::CLI11)
+stvkc_use_precompiled(stvkc)
 
 set_target_properties(stvkc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

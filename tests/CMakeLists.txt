@@ -8,6 +8,9 @@ target_compile_definitions(stvkc_tests PRIVATE
   STVKC_BINARY_DIR="${PROJECT_BINARY_DIR}")
 # The 3D refinement series is shared with bench/convergence_table_3d (bench/cantilever_3d_series.hpp).
 target_include_directories(stvkc_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+if(STVKC_PCH)
+  target_precompile_headers(stvkc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/precompiled.hpp)
+endif()
 gtest_discover_tests(stvkc_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 
 # No generator file includes a later stage (the order is generator/CMakeLists.txt's).

@@ -1,6 +1,7 @@
 #pragma once
 // Scenes and bases shared by the reduced-model tests.
 #include <Eigen/Core>
+#include <filesystem>
 
 #include "basis/build_basis.hpp"
 #include "basis/mass_pca.hpp"
@@ -11,7 +12,7 @@
 namespace stvkc::testing {
 
 inline Scene cantilever_scene() {
-  return read_scene(std::string(STVKC_SOURCE_DIR) + "/examples/cantilever/scene.toml");
+  return read_scene(std::filesystem::path(STVKC_SOURCE_DIR) / "examples/cantilever/scene.toml");
 }
 
 enum class BasisKind { LinearModes, ModalDerivatives, LoadVectors, Random };

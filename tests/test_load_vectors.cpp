@@ -24,7 +24,7 @@ namespace fs = std::filesystem;
 // The cantilever (gravity and a tip traction) on a coarse mesh, plus a point load on one corner.
 Scene three_load_scene(int size, bool derivatives) {
   Scene s = testing::cantilever_scene();
-  s.mesh_file = std::string(STVKC_SOURCE_DIR) + "/examples/cantilever/refine/beam_20x2.msh";
+  s.mesh_file = fs::path(STVKC_SOURCE_DIR) / "examples/cantilever/refine/beam_20x2.msh";
   Load point;
   point.kind = Load::Kind::Point;
   point.value.resize(2);
@@ -97,7 +97,7 @@ TEST(LoadVectors, SmallDeformationStaticErrorFallsFarBelowModesAndDerivatives) {
 // The example the docs show: Cook's membrane, a small shear deformation, at r = 10 (the report's
 // table: static error 9.4e-3 with md, 8.5e-6 with mdl).
 TEST(LoadVectors, CookMembraneExampleGetsItsStaticEquilibrium) {
-  Scene s = read_scene(std::string(STVKC_SOURCE_DIR) + "/examples/cook_membrane/scene.toml");
+  Scene s = read_scene(fs::path(STVKC_SOURCE_DIR) / "examples/cook_membrane/scene.toml");
   s.basis.size = 10;
   const Problem p = make_problem(s);
   StaticOptions so;
