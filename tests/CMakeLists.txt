@@ -32,6 +32,11 @@ add_test(NAME model_contract
 add_test(NAME low_memory
          COMMAND ${PROJECT_SOURCE_DIR}/tests/low_memory/run_low_memory.sh $<TARGET_FILE:stvkc>
                  ${PROJECT_SOURCE_DIR})
+# A whole small report with the Ritz and POD bases: the CSV's bound columns, finite, below the errors.
+add_test(NAME report_bases
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/report_bases/check_report_bases.py
+                 --stvkc $<TARGET_FILE:stvkc> --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(report_bases PROPERTIES TIMEOUT 300)
 find_program(STVKC_GXX NAMES g++)
 find_program(STVKC_CLANGXX NAMES clang++)
 set(_stvkc_compilers)
