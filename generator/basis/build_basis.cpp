@@ -160,7 +160,8 @@ Basis build_basis(const Problem& p, const BasisOptions& options) {
   progress.update(1);
   t = std::chrono::steady_clock::now();
   Eigen::MatrixXd derivatives;
-  if (spec.modal_derivatives) derivatives = modal_derivatives(fem, K0, modes.vectors, K0_factor);
+  if (spec.modal_derivatives)
+    derivatives = modal_derivatives(fem, K0, modes.vectors, K0_factor, &b.seconds.derivative_rhs);
   b.seconds.derivatives = seconds_since(t);
   progress.update(2);
   t = std::chrono::steady_clock::now();

@@ -20,6 +20,7 @@ struct Basis {
   // holds the load vectors too when the scene asks for them, and the reading of a basis file).
   struct Seconds {
     double modes = 0, derivatives = 0, pca = 0;
+    double derivative_rhs = 0;  // of `derivatives`: the right-hand sides (the rest: K0 solves)
   } seconds;
 };
 

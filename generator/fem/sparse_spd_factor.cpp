@@ -8,6 +8,8 @@
 
 #include <Eigen/CholmodSupport>
 #include <mutex>
+
+#include "fem/eigen_blas.hpp"
 #endif
 
 namespace stvkc {
@@ -56,8 +58,10 @@ double pivot_ratio_of(const Solver& s) {
   return hi > 0.0 ? lo / hi : 0.0;
 }
 
-// CHOLMOD's analysis leaves the count of L (after the ordering it chose) in its common block.
+// CHOLMOD's analysis leaves the count of L (after the ordering it chose) and the flops of a
+// simplicial LLᵀ on that pattern in its common block.
 long nonzeros_of(Solver& s) { return static_cast<long>(s.cholmod().lnz); }
+double flops_of(Solver& s) { return s.cholmod().fl; }
 
 double bytes_of(const Solver& s) {
   const cholmod_factor* L = s.factor();
@@ -81,6 +85,7 @@ double pivot_ratio_of(const Solver& s) {
 }
 
 long nonzeros_of(Solver& s) { return s.lnz(); }
+double flops_of(Solver&) { return 0.0; }  // Eigen does not count them
 
 double bytes_of(const Solver& s) {
   // Values and row indices of L, its column pointers, D and the two permutations.
@@ -96,6 +101,7 @@ struct SparseSpdFactor::Impl {
   bool factorized = false;
   long n = 0;
   long lnz = 0;
+  double flops = 0.0;
 };
 
 SparseSpdFactor::SparseSpdFactor() : impl_(std::make_unique<Impl>()) {
@@ -118,6 +124,7 @@ void SparseSpdFactor::analyze(const SparseMatrix& A) {
   impl_->factorized = false;
   impl_->n = A.rows();
   impl_->lnz = nonzeros_of(impl_->solver);
+  impl_->flops = flops_of(impl_->solver);
 }
 
 bool SparseSpdFactor::factorize(const SparseMatrix& A) {
@@ -148,11 +155,14 @@ double SparseSpdFactor::factor_bytes() const {
   return impl_->analyzed ? bytes_of(impl_->solver) : 0.0;
 }
 
+double SparseSpdFactor::factor_flops() const { return impl_->flops; }
+
 long SparseSpdFactor::rows() const { return impl_->n; }
 
 std::string_view SparseSpdFactor::method() {
 #ifdef STVKC_HAVE_CHOLMOD
-  return "CHOLMOD supernodal LLᵀ";
+  return eigen_blas_active() ? "CHOLMOD supernodal LLᵀ on Eigen's BLAS"
+                             : "CHOLMOD supernodal LLᵀ on libblas.so.3";
 #else
   return "Eigen simplicial LDLᵀ";
 #endif

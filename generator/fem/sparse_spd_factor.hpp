@@ -40,6 +40,9 @@ class SparseSpdFactor {
   // bytes the numeric factor will hold (values and indices; supernodes store their dense blocks).
   long factor_nonzeros() const;
   double factor_bytes() const;
+  // Floating-point operations of the numeric factorization as the analysis counts them (CHOLMOD),
+  // 0 where the solver does not count them.
+  double factor_flops() const;
   long rows() const;
   // "CHOLMOD supernodal LLᵀ" or "Eigen simplicial LDLᵀ", for the precompute's log.
   static std::string_view method();
