@@ -10,9 +10,11 @@
 #include "common/atomic_file.hpp"
 #include "common/inputs_read.hpp"
 #include "common/peak_memory.hpp"
+#include "common/seconds_since.hpp"
 #include "common/work_limits.hpp"
 #include "fem/problem.hpp"
 #include "model/model_file.hpp"
+#include "reduced/coefficients.hpp"
 #include "reduced/precompute.hpp"
 #include "reduced/reduced_model.hpp"
 #include "scene/scene_toml.hpp"
@@ -60,6 +62,7 @@ int cmd_precompute(const PrecomputeArgs& a) {
   const fs::path out = model_header(a.out);
   ReducedModel m;
   std::vector<fs::path> inputs;  // for --depfile
+  MemoryEstimate estimate;       // of a precompute from a scene
   if (input.extension() == ".json") {
     if (!a.size) throw UsageError("cutting a saved model needs --size r");
     m = truncate(read_model(input), a.size);
@@ -80,27 +83,41 @@ int cmd_precompute(const PrecomputeArgs& a) {
     add_training_snapshots(p, o);
     PrecomputeTimings t;
     m = precompute(p, o, &t);
+    estimate = p.memory;
+    estimate.coefficients = coefficient_bytes(m.r, p.fem->dofs().num_dofs());
     for (const InputRecord& f : m.provenance.inputs)
       inputs.push_back(p.scene.file.parent_path() / f.path);
     const SparseSpdFactor& f = *p.K0_factor;
-    fmt::print(stderr, "precompute: K0: {}, n = {}, nnz(L) = {} ({}), {:.3f} s\n", f.method(),
+    fmt::print(stderr, "precompute: K0: {}, n = {}, nnz(L) = {} ({}){}, {:.3f} s\n", f.method(),
                f.rows(), f.factor_nonzeros(), human_bytes(f.factor_bytes()),
+               f.factor_flops() > 0 ? fmt::format(", {:.3g} flop", f.factor_flops()) : "",
                p.seconds.factorization);
     fmt::print(stderr,
-               "precompute: r = {} ({} basis); read and check {:.3f} s, assembly {:.3f} s, "
-               "K0 factorization {:.3f} s, basis {:.3f} s (modes {:.3f} s, modal derivatives "
-               "{:.3f} s, mass-PCA {:.3f} s), coefficients {:.3f} s\n",
-               m.r, m.basis.kind, p.seconds.read_and_check, p.seconds.assembly,
-               p.seconds.factorization, t.basis_seconds, t.basis_phases.modes,
-               t.basis_phases.derivatives, t.basis_phases.pca, t.coefficient_seconds);
+               "precompute: r = {} ({} basis); read {:.3f} s, checks {:.3f} s, assembly {:.3f} s, "
+               "K0 factorization {:.3f} s, loads {:.3f} s, basis {:.3f} s (modes {:.3f} s, "
+               "modal derivatives {:.3f} s of which right-hand sides {:.3f} s, mass-PCA "
+               "{:.3f} s), coefficients {:.3f} s\n",
+               m.r, m.basis.kind, p.seconds.read, p.seconds.checks, p.seconds.assembly,
+               p.seconds.factorization, p.seconds.loads, t.basis_seconds, t.basis_phases.modes,
+               t.basis_phases.derivatives, t.basis_phases.derivative_rhs, t.basis_phases.pca,
+               t.coefficient_seconds);
   }
+  const auto t_write = std::chrono::steady_clock::now();
   write_model(m, out);
+  const double write_seconds = seconds_since(t_write);
   if (!a.depfile.empty()) write_file_atomically(a.depfile, depfile_text(out, inputs), "depfile");
   fs::path bin = out;
   bin.replace_extension(".bin");
-  fmt::print(stderr, "precompute: wrote {} and {} ({:.2f} MB); peak memory {:.0f} MB\n",
-             out.string(), bin.string(), static_cast<double>(fs::file_size(bin)) / 1e6,
-             static_cast<double>(peak_resident_bytes()) / 1e6);
+  fmt::print(
+      stderr, "precompute: wrote {} and {} ({:.2f} MB) in {:.3f} s; peak memory {:.0f} MB{}\n",
+      out.string(), bin.string(), static_cast<double>(fs::file_size(bin)) / 1e6, write_seconds,
+      static_cast<double>(peak_resident_bytes()) / 1e6,
+      estimate.total() > estimate.baseline
+          ? fmt::format(" (estimated {:.0f} MB: mesh and FEM {:.0f}, assembly {:.0f}, K0's "
+                        "factor {:.0f}, basis {:.0f}, coefficients {:.0f})",
+                        estimate.total() / 1e6, estimate.fem / 1e6, estimate.assembly / 1e6,
+                        estimate.factor / 1e6, estimate.basis / 1e6, estimate.coefficients / 1e6)
+          : "");
   return 0;
 }
 

@@ -7,6 +7,7 @@
 #include "common/seconds_since.hpp"
 #include "common/work_limits.hpp"
 #include "fem/element_materials.hpp"
+#include "fem/memory_estimate.hpp"
 #include "fem/rigid_motions.hpp"
 #include "mesh/mesh_check.hpp"
 #include "mesh/mesh_io.hpp"
@@ -38,6 +39,8 @@ Problem make_problem(Scene scene) {
   const InputsRecording reading;  // the mesh and every file the constraints name
   const auto t_read = std::chrono::steady_clock::now();
   Mesh mesh = read_mesh(scene.mesh_file, scene.mesh_file.filename().string());
+  const double read_seconds = seconds_since(t_read);
+  const auto t_checks = std::chrono::steady_clock::now();
   check_mesh(mesh);
   check_scene_dimension(scene, mesh);
   if (scene.constraints.empty())
@@ -53,7 +56,8 @@ Problem make_problem(Scene scene) {
         scene.file.filename().string(), free->vertex, free->part_vertices, free->fixed_vertices,
         free->free_motions, free->free_motions == 1 ? "" : "s", rigid_advice(mesh.dim));
   Problem p;
-  p.seconds.read_and_check = seconds_since(t_read);
+  p.seconds.read = read_seconds;
+  p.seconds.checks = seconds_since(t_checks);
   const auto t_assembly = std::chrono::steady_clock::now();
   ElementMaterials em = element_materials(scene, mesh);
   if (mesh.dim == 3)
@@ -97,15 +101,19 @@ Problem make_problem(Scene scene) {
     // The factor is the precompute's largest allocation after the coefficient tables, and its
     // size is known from the symbolic analysis alone: refuse a mesh too large here, before the
     // numeric work (the precompute adds the tables to it, reduced/precompute.cpp).
+    // The limit bounds the work's memory, so the program's own baseline is not counted.
     const auto limit = limit_from_environment(kMaxMemorySetting, kMaxPrecomputeBytes);
-    if (factor->factor_bytes() > static_cast<double>(limit))
+    p.memory = estimate_memory(*p.fem, factor->factor_bytes(), scene.basis);
+    const double need = p.memory.total() - p.memory.baseline;
+    if (need > static_cast<double>(limit))
       fail(
           "{}: the Cholesky factor of K0 ({} free DOFs, {} nonzeros after ordering) needs about "
-          "{}, more than the limit of {}; use a coarser mesh, or set {} to a number of bytes if "
-          "this machine has the memory",
+          "{}, and with the mesh, the FEM and the basis the precompute about {}, more than the "
+          "limit of {}; use a coarser mesh, or set {} to a number of bytes if this machine has "
+          "the memory",
           scene.file.filename().string(), factor->rows(), factor->factor_nonzeros(),
-          human_bytes(factor->factor_bytes()), human_bytes(static_cast<double>(limit)),
-          kMaxMemorySetting);
+          human_bytes(factor->factor_bytes()), human_bytes(need),
+          human_bytes(static_cast<double>(limit)), kMaxMemorySetting);
     // Rigid motions were refused above from the geometry; what is left singular is a
     // mechanism (parts joined at a single vertex or edge), whose pivot is at round-off.
     if (!factor->factorize(K0) || !(factor->pivot_ratio() > kMechanismPivot))
@@ -118,7 +126,9 @@ Problem make_problem(Scene scene) {
     p.K0_factor = std::move(factor);
     p.seconds.factorization = seconds_since(t_factor);
   }
+  const auto t_loads = std::chrono::steady_clock::now();
   p.loads = assemble_loads(*p.fem, scene);
+  p.seconds.loads = seconds_since(t_loads);
   p.scene = std::move(scene);
   p.inputs = reading.files();
   return p;

@@ -6,6 +6,7 @@
 
 #include "common/inputs_read.hpp"
 #include "fem/loads.hpp"
+#include "fem/memory_estimate.hpp"
 #include "fem/sparse_spd_factor.hpp"
 #include "fem/stvk_fem.hpp"
 #include "mesh/mesh.hpp"
@@ -19,11 +20,14 @@ struct Problem {
   std::vector<NodalLoad> loads;
   // Factorized by make_problem; shared, not copied.
   std::shared_ptr<const SparseSpdFactor> K0_factor;
-  // Wall clock of make_problem's phases, for the precompute's log: reading the mesh with its
-  // checks, assembling the FEM with K0 and M, and the factorization of K0.
+  // Wall clock of make_problem's phases, for the precompute's log: reading the mesh, its checks
+  // (mesh, dimension, constraints, rigid motions), assembling the FEM with K0 and M, the
+  // factorization of K0 and the loads.
   struct Seconds {
-    double read_and_check = 0, assembly = 0, factorization = 0;
+    double read = 0, checks = 0, assembly = 0, factorization = 0, loads = 0;
   } seconds;
+  // The precompute's memory by the estimate that admitted the problem (coefficients not yet in).
+  MemoryEstimate memory;
   std::vector<InputRecord> inputs;  // the files make_problem read (mesh, .bou, ...), as read
   const Mesh& mesh() const { return fem->mesh(); }
 };
