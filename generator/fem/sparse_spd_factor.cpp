@@ -8,8 +8,7 @@
 
 #include <Eigen/CholmodSupport>
 #include <mutex>
-
-#include "fem/eigen_blas.hpp"
+#include <string>
 #endif
 
 namespace stvkc {
@@ -161,8 +160,17 @@ long SparseSpdFactor::rows() const { return impl_->n; }
 
 std::string_view SparseSpdFactor::method() {
 #ifdef STVKC_HAVE_CHOLMOD
-  return eigen_blas_active() ? "CHOLMOD supernodal LLᵀ on Eigen's BLAS"
-                             : "CHOLMOD supernodal LLᵀ on libblas.so.3";
+  // The supernodes run at the BLAS's speed (scripts/setup.sh installs OpenBLAS; Debian's
+  // reference BLAS is the other libblas.so.3 a machine may have; docs/performance.md compares
+  // them), so the log names the library dgemm_ resolved to.
+  static const std::string name = [] {
+    Dl_info info{};
+    void* gemm = dlsym(RTLD_DEFAULT, "dgemm_");
+    const std::string blas =
+        gemm && dladdr(gemm, &info) && info.dli_fname ? info.dli_fname : "an unknown BLAS";
+    return "CHOLMOD supernodal LLᵀ on " + blas;
+  }();
+  return name;
 #else
   return "Eigen simplicial LDLᵀ";
 #endif
