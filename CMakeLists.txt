@@ -19,6 +19,8 @@ find_package(tomlplusplus REQUIRED CONFIG)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(spectra REQUIRED CONFIG PATHS /usr/share/spectra/cmake)
+# The [render] surface's OBJ reader (generator/mesh/mesh_obj.cpp); Debian libtinyobjloader-dev.
+find_package(tinyobjloader REQUIRED CONFIG)
 # The sparse Cholesky of K0 (generator/fem/sparse_spd_factor.cpp): CHOLMOD's supernodal LLᵀ from
 # SuiteSparse (Debian libsuitesparse-dev) where found, Eigen's simplicial LDLᵀ otherwise. On the
 # 201,600-tetrahedron box beam the simplicial factorization was the precompute's largest part.

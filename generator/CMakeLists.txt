@@ -73,7 +73,8 @@ add_custom_target(stvkc_macro_names DEPENDS "${_stvkc_macro_names}")
 add_dependencies(stvkc_common stvkc_macro_names)
 target_include_directories(stvkc_common PUBLIC $<BUILD_INTERFACE:${_stvkc_names_include}>)
 
-stvkc_add_stage(mesh PUBLIC stvkc_common Eigen3::Eigen)
+# The double-precision build of tinyobjloader: render vertices round-trip as the mesh's do.
+stvkc_add_stage(mesh PUBLIC stvkc_common Eigen3::Eigen PRIVATE tinyobjloader::tinyobjloader_double)
 stvkc_add_stage(scene PUBLIC stvkc_mesh Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus)
 # fem takes the boundary surface of tetrahedra from the runtime (stvk/surface.hpp), so that
 # tractions act on the faces an app draws.

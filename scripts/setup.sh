@@ -11,11 +11,12 @@ have() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok ins
 # always, even where the python3 first on PATH has Jinja2: the hostile-file tests run the renderer
 # as nobody with Debian's python3 (HostileFiles), and the scripts fall back to it. SuiteSparse:
 # CHOLMOD, the supernodal factorization of K0 (without it the build falls back to Eigen's).
+# tinyobjloader: the OBJ reader of a scene's [render] surface.
 for pkg in cmake ninja-build g++ libeigen3-dev libfmt-dev libspectra-dev libtomlplusplus-dev \
            libgtest-dev libbenchmark-dev gnuplot-nox nlohmann-json3-dev libcli11-dev clang-14 \
            libclang-rt-14-dev clang-format pyflakes3 \
            libglfw3-dev libepoxy-dev libimgui-dev libstb-dev xvfb xauth libgl1-mesa-dri \
-           tetgen gmsh python3-jinja2 util-linux libsuitesparse-dev; do
+           tetgen gmsh python3-jinja2 util-linux libsuitesparse-dev libtinyobjloader-dev; do
   have "$pkg" || need+=("$pkg")
 done
 

@@ -93,7 +93,12 @@ stvk_add_model(stvkc_gen_lbracket6 SCENE ${PROJECT_SOURCE_DIR}/examples/lbracket
 # Tetrahedra: the 3D cantilever through the whole precompute, with its embedded surface.
 stvk_add_model(stvkc_gen_cantilever3d6 SCENE ${PROJECT_SOURCE_DIR}/examples/cantilever_3d/scene.toml
                SIZE 6 NAME cantilever3d6)
-set(_stvkc_gen_models stvkc_golden_models stvkc_gen_cantilever3d6 stvkc_gen_cantilever_float
+# A render mesh ([render]): the 3D cantilever with a finer OBJ surface (tests/test_render_mesh.cpp).
+stvk_add_model(stvkc_gen_cantilever3d_render6
+               SCENE ${PROJECT_SOURCE_DIR}/examples/cantilever_3d/render.toml SIZE 6
+               NAME cantilever3d_render6)
+set(_stvkc_gen_models stvkc_golden_models stvkc_gen_cantilever3d6 stvkc_gen_cantilever3d_render6
+    stvkc_gen_cantilever_float
     stvkc_gen_cantilever6_unrolled stvkc_gen_cantilever6_unrolled_float
     stvkc_gen_cantilever6_table stvkc_gen_cantilever6_table_float stvkc_gen_lbracket6
     stvkc_gen_cantilever_portable stvkc_gen_cantilever_float_portable stvkc_gen_cantilever6_portable

@@ -80,6 +80,12 @@ int cmd_precompute(const PrecomputeArgs& a) {
     add_training_snapshots(p, o);
     PrecomputeTimings t;
     m = precompute(p, o, &t);
+    if (p.render)
+      fmt::print(stderr,
+                 "precompute: render mesh: {} vertices, {} triangles embedded in {} tetrahedra, "
+                 "{:.3f} s\n",
+                 p.render->surface.vertices.cols(), p.render->surface.triangles.cols(),
+                 p.mesh().elements.cols(), p.seconds.render);
     for (const InputRecord& f : m.provenance.inputs)
       inputs.push_back(p.scene.file.parent_path() / f.path);
     const SparseSpdFactor& f = *p.K0_factor;

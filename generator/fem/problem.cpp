@@ -40,6 +40,11 @@ Problem make_problem(Scene scene) {
   Mesh mesh = read_mesh(scene.mesh_file, scene.mesh_file.filename().string());
   check_mesh(mesh);
   check_scene_dimension(scene, mesh);
+  // Before the factorization: a bad OBJ is refused in a moment.
+  std::optional<RenderMesh> render;
+  const auto t_render = std::chrono::steady_clock::now();
+  if (scene.render_file) render = embed_render_mesh(scene, mesh);
+  const double render_seconds = seconds_since(t_render);
   if (scene.constraints.empty())
     fail(
         "{}: the scene has no [[constraints]]; a free-floating body has rigid modes that the "
@@ -53,6 +58,8 @@ Problem make_problem(Scene scene) {
         scene.file.filename().string(), free->vertex, free->part_vertices, free->fixed_vertices,
         free->free_motions, free->free_motions == 1 ? "" : "s", rigid_advice(mesh.dim));
   Problem p;
+  p.render = std::move(render);
+  p.seconds.render = render_seconds;
   p.seconds.read_and_check = seconds_since(t_read);
   const auto t_assembly = std::chrono::steady_clock::now();
   ElementMaterials em = element_materials(scene, mesh);

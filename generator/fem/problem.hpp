@@ -2,10 +2,12 @@
 // A scene made ready to simulate: the scene, its checked mesh, the FEM over the free DOFs and the
 // nodal loads. The one place that ties scene, mesh and FEM together.
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "common/inputs_read.hpp"
 #include "fem/loads.hpp"
+#include "fem/render_mesh.hpp"
 #include "fem/sparse_spd_factor.hpp"
 #include "fem/stvk_fem.hpp"
 #include "mesh/mesh.hpp"
@@ -23,8 +25,10 @@ struct Problem {
   // checks, assembling the FEM with K0 and M, and the factorization of K0.
   struct Seconds {
     double read_and_check = 0, assembly = 0, factorization = 0;
+    double render = 0;  // reading and embedding the [render] surface (part of read_and_check)
   } seconds;
-  std::vector<InputRecord> inputs;  // the files make_problem read (mesh, .bou, ...), as read
+  std::optional<RenderMesh> render;  // the scene's [render] surface, embedded in the mesh
+  std::vector<InputRecord> inputs;   // the files make_problem read (mesh, .bou, ...), as read
   const Mesh& mesh() const { return fem->mesh(); }
 };
 

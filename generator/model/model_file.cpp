@@ -115,6 +115,16 @@ void write_model(const ReducedModel& m, const std::filesystem::path& header) {
   w.add_i32(arrays, "elements", el, m.elements.cols(), m.elements.rows());
   const std::vector<int32_t> fixed(m.fixed_dofs.begin(), m.fixed_dofs.end());
   w.add_i32(arrays, "fixed_dofs", fixed, 1, static_cast<long>(fixed.size()));
+  if (m.has_render()) {
+    const long nr = m.render_rest_positions.cols(), nt = m.render_triangles.cols();
+    const auto Ur = row_major(m.U_render);
+    w.add_f64(arrays, "U_render", Ur.data(), 3 * nr, r);
+    const auto Xr = row_major(m.render_rest_positions.transpose());
+    w.add_f64(arrays, "render_rest_positions", Xr.data(), nr, 3);
+    const std::vector<int32_t> tri(m.render_triangles.data(),
+                                   m.render_triangles.data() + m.render_triangles.size());
+    w.add_i32(arrays, "render_triangles", tri, nt, 3);
+  }
 
   std::filesystem::path payload = header;
   payload.replace_extension(".bin");
@@ -150,6 +160,9 @@ void write_model(const ReducedModel& m, const std::filesystem::path& header) {
   j["mesh"] = {{"num_vertices", m.rest_positions.cols()},
                {"num_elements", m.elements.cols()},
                {"num_fixed_dofs", m.fixed_dofs.size()}};
+  if (m.has_render())
+    j["render"] = {{"num_vertices", m.render_rest_positions.cols()},
+                   {"num_triangles", m.render_triangles.cols()}};
   Json inputs = Json::array();
   for (const InputRecord& f : m.provenance.inputs)
     inputs.push_back({{"file", f.path.generic_string()}, {"what", f.what}, {"sha256", f.sha256}});
@@ -581,6 +594,14 @@ ReducedModel read_model(const std::filesystem::path& header) {
   const long nv = rd.read(mesh, schema::mesh_num_vertices);
   const long ne = rd.read(mesh, schema::mesh_num_elements);
   const long nf = rd.read(mesh, schema::mesh_num_fixed_dofs);
+  // Only a scene with [render] writes it.
+  const bool has_render = j.contains(std::string(schema::render_model.key));
+  long nr = 0, nt = 0;
+  if (has_render) {
+    const Json& render = rd.object(j, "render");
+    nr = rd.read(render, schema::render_num_vertices);
+    nt = rd.read(render, schema::render_num_triangles);
+  }
   const Json& prov = rd.object(j, "provenance");
   rd.read(prov, schema::provenance_tool);
   m.provenance.tool_version = rd.read(prov, schema::provenance_tool_version);
@@ -605,6 +626,11 @@ ReducedModel read_model(const std::filesystem::path& header) {
   m.rest_positions = rd.f64("rest_positions", nv, m.dim).transpose();
   m.elements = rd.i32("elements", ne, m.dim + 1).transpose();
   const Eigen::MatrixXi fixed = rd.i32("fixed_dofs", 1, nf);
+  if (has_render) {
+    m.U_render = rd.f64("U_render", 3 * nr, r);
+    m.render_rest_positions = rd.f64("render_rest_positions", nr, 3).transpose();
+    m.render_triangles = rd.i32("render_triangles", nt, 3).transpose();
+  }
 
   rd.check_finite();
   // Relative to the largest entry, written as the renderer writes it so both round alike.
@@ -616,6 +642,9 @@ ReducedModel read_model(const std::filesystem::path& header) {
              m.K0(i, k), m.K0(k, i));
   if (m.elements.size() > 0 && (m.elements.minCoeff() < 0 || m.elements.maxCoeff() >= nv))
     fail("{}: an element refers to a vertex out of range (0 to {})", file, nv - 1);
+  if (m.render_triangles.size() > 0 &&
+      (m.render_triangles.minCoeff() < 0 || m.render_triangles.maxCoeff() >= nr))
+    fail("{}: a render triangle refers to a render vertex out of range (0 to {})", file, nr - 1);
   m.fixed_dofs.assign(fixed.data(), fixed.data() + fixed.size());
   for (size_t k = 0; k < m.fixed_dofs.size(); ++k)
     if (m.fixed_dofs[k] < 0 || m.fixed_dofs[k] >= m.dim * nv ||

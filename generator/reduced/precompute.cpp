@@ -115,6 +115,11 @@ ReducedModel reduce(const Problem& p, const Basis& basis, const PrecomputeOption
   m.basis = basis.info;
   m.rest_positions = fem.mesh().vertices;
   m.elements = fem.mesh().elements;
+  if (p.render) {
+    m.U_render = render_basis(*p.render, fem.mesh(), m.U);
+    m.render_rest_positions = p.render->surface.vertices;
+    m.render_triangles = p.render->surface.triangles;
+  }
   for (int d = 0; d < fem.dofs().num_dofs(); ++d)
     if (fem.dofs().free_index(d) < 0) m.fixed_dofs.push_back(d);
   m.provenance.scene = relative_scene_path(p.scene.file);

@@ -19,6 +19,7 @@ ReducedModel truncate(const ReducedModel& m, int r_new) {
   if (!m.mass_identity) t.M = m.M.topLeftCorner(r_new, r_new);
   for (auto& load : t.loads) load.force = load.force.head(r_new).eval();
   t.U = m.U.leftCols(r_new);
+  if (m.has_render()) t.U_render = m.U_render.leftCols(r_new);
   t.basis.size = r_new;
   t.basis.load_vectors = std::min(t.basis.load_vectors, r_new);
   return t;

@@ -48,6 +48,13 @@ struct ReducedModel {
   Eigen::MatrixXd rest_positions;  // dim × num_vertices
   Eigen::MatrixXi elements;        // (dim + 1) × num_elements
   std::vector<int> fixed_dofs;
+  // The scene's [render] surface (all three empty without one): U_render = W U, 3 n_render × r,
+  // vertex-major like U; its rest positions and triangles.
+  Eigen::MatrixXd U_render;
+  Eigen::Matrix3Xd render_rest_positions;
+  Eigen::Matrix3Xi render_triangles;
+
+  bool has_render() const { return render_rest_positions.cols() > 0; }
 
   int num_pairs() const { return r * (r + 1) / 2; }
 };

@@ -149,6 +149,10 @@ struct Scene {
   std::string name;
   std::filesystem::path file;       // the scene file as given on the command line
   std::filesystem::path mesh_file;  // resolved against the scene folder
+  // [render] file: an OBJ surface drawn in place of the mesh, resolved against the scene folder;
+  // 3D only (make_problem refuses it on a triangle mesh).
+  std::optional<std::filesystem::path> render_file;
+  int render_line = 0;  // of render.file in the scene file, for messages
   Material material;
   std::vector<GroupMaterial> group_materials;
   std::vector<VertexSelector> constraints;

@@ -16,6 +16,12 @@ void check_scene_dimension(const Scene& scene, const Mesh& mesh) {
            i, load_value_key(load.kind), load.value.size(), mesh_name, dim,
            dim == 2 ? "[x, y]" : "[x, y, z]");
   }
+  // A 2D model draws its own triangles; an OBJ surface has nothing to embed in.
+  if (dim == 2 && scene.render_file)
+    fail(
+        "{}:{}: [render] drives a surface mesh from a 3D (tetrahedral) model, but {} is 2D; "
+        "remove [render] (a 2D app draws the model's own triangles)",
+        file, scene.render_line, mesh_name);
   if (dim == 3) {
     const Material& m = scene.material;
     if (m.plane_line > 0)

@@ -367,6 +367,8 @@ class Reader {
   BasisSpec read_basis(const toml::table& root, const std::filesystem::path& scene_path,
                        std::size_t num_loads) const;
   Codegen read_codegen(const toml::table& root) const;
+  void read_render(const toml::table& root, const std::filesystem::path& scene_path,
+                   Scene& scene) const;
 
   std::string file_;
 };
@@ -395,6 +397,17 @@ std::filesystem::path Reader::read_mesh(const toml::table& root,
   auto file = require(string(*mesh, "mesh", "file"), *mesh, "mesh", "file", "file = \"beam.msh\"");
   check(file, !file.value.empty(), "must name a mesh file");
   return scene_path.parent_path() / file.value;
+}
+
+void Reader::read_render(const toml::table& root, const std::filesystem::path& scene_path,
+                         Scene& scene) const {
+  const toml::table* t = table(root, "", "render");
+  if (!t) return;
+  check_keys(*t, "render", keys_of(schema::scene_keys::render));
+  auto file = require(string(*t, "render", "file"), *t, "render", "file", "file = \"bear.obj\"");
+  check(file, !file.value.empty(), "must name an OBJ surface file");
+  scene.render_file = scene_path.parent_path() / file.value;
+  scene.render_line = file.line;
 }
 
 Material Reader::read_material(const toml::table& root) const {
@@ -736,6 +749,7 @@ Scene Reader::read(const toml::table& root, const std::filesystem::path& scene_p
   scene.file = scene_path;
   scene.name = read_name(root);
   scene.mesh_file = read_mesh(root, scene_path);
+  read_render(root, scene_path, scene);
   scene.material = read_material(root);
   for (const auto& [t, path] : tables(root, "materials"))
     scene.group_materials.push_back(read_group_material(*t, path));

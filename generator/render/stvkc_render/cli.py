@@ -45,7 +45,8 @@ def render(model, form=None, scalar=None, name=None, templates_dir=None, c4_layo
     ctx = context.build(model, form or model.form, scalar or model.scalar, name or model.name,
                         c4_layout, stvkc)
     files = {}
-    for fname in forms.output_files(ctx["name"], ctx["form"], model.embed_mesh):
+    for fname in forms.output_files(ctx["name"], ctx["form"], model.embed_mesh,
+                                    model.U_render is not None):
         files[fname] = env.get_template(context.template_of(fname, ctx["name"])).render(ctx)
     return files, ctx
 
@@ -164,7 +165,7 @@ def plan(path, form_requested, size=None, stvkc=None):
     form, _ = forms.choose_form(requested, r)
     emit._import_jinja2()  # fail at configure time, not in the middle of the build
     return {"name": name, "form": form, "depends": deps,
-            "outputs": forms.output_files(name, form, embed)}
+            "outputs": forms.output_files(name, form, embed, "render" in scene)}
 
 
 def _plan_model(path, form_requested, size):
@@ -182,7 +183,8 @@ def _plan_model(path, form_requested, size):
     form, _ = forms.choose_form(form_requested or codegen["form"], r)
     emit._import_jinja2()
     return {"name": name, "form": form, "depends": [os.path.abspath(payload)],
-            "outputs": forms.output_files(name, form, bool(codegen["embed_mesh"]))}
+            "outputs": forms.output_files(name, form, bool(codegen["embed_mesh"]),
+                                          "render" in h)}
 
 
 class _Parser(argparse.ArgumentParser):

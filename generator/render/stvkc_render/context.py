@@ -7,6 +7,7 @@ Leave-out rules (only what the scene needs is emitted):
 - external_force(t, f) only when the scene has loads;
 - mass(M) only when the reduced mass is not the identity;
 - displacement(q, u), rest positions and elements only with codegen.embed_mesh;
+- render_displacements(q, out), the render rest positions and triangles only with [render];
 - solve_spd(A, b) only when a stepper factors an r x r matrix and r is at most
   solve.WRITTEN_OUT_SOLVE_MAX_R (above it the runtime's own factorization is faster).
 """
@@ -80,7 +81,8 @@ def build(model, form_requested, scalar, name, c4_layout=None, stvkc=None):
         "basis": _basis_summary(model.basis),
         "provenance": {k: str(model.provenance.get(k, "")) for k in
                        ("scene_sha256", "mesh_file", "mesh_sha256", "tool_version")},
-        "cpp": form == "table" or model.embed_mesh,
+        "cpp": form == "table" or model.embed_mesh or model.U_render is not None,
+        "render": None,
     }
     if model.damping_mass != 0.0 or model.damping_stiffness != 0.0:
         ctx["damping"] = {"mass": lit(model.damping_mass),
@@ -110,6 +112,15 @@ def build(model, form_requested, scalar, name, c4_layout=None, stvkc=None):
             "rest": [lit(v) for v in model.rest_positions],
             "elements": [str(v) for v in model.elements],
             "surface": [str(v) for v in laid["surface"]] if model.dim == 3 else None,
+        }
+    if model.U_render is not None:
+        r, n = model.r, 3 * model.num_render_vertices
+        ctx["render"] = {
+            "num_vertices": model.num_render_vertices,
+            "num_triangles": len(model.render_triangles) // 3,
+            "basis_t": [lit(model.U_render[i * r + k]) for k in range(r) for i in range(n)],
+            "rest": [lit(v) for v in model.render_rest_positions],
+            "triangles": [str(v) for v in model.render_triangles],
         }
     ctx["solve"] = (solve.written_out_solve(model.r)
                     if solve.needs_solve(model) and model.r <= solve.WRITTEN_OUT_SOLVE_MAX_R

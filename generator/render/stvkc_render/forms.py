@@ -66,11 +66,11 @@ def choose_form(requested, r):
     return "table", f"form auto: table for r > {AUTO_UNROLLED_MAX_R}"
 
 
-def output_files(name, form, embed_mesh):
+def output_files(name, form, embed_mesh, render=False):
     """What the renderer writes: the app's header (model and stepper), the model's own header (no
-    Eigen), and a .cpp for coefficient tables or the mesh."""
+    Eigen), and a .cpp for coefficient tables, the mesh or the [render] surface."""
     files = [name + ".hpp", name + "_model.hpp"]
-    if form == "table" or embed_mesh:
+    if form == "table" or embed_mesh or render:
         files.append(name + ".cpp")
     return files
 

@@ -89,6 +89,11 @@ class Model:
     elements: list[int] | None = None  # num_elements x (dim + 1)
     num_vertices: int = 0
     num_elements: int = 0
+    # The scene's [render] surface (None without one): U_render = W U, 3 n_render x r row-major.
+    U_render: list[float] | None = None
+    render_rest_positions: list[float] | None = None  # n_render x 3
+    render_triangles: list[int] | None = None  # n_triangles x 3
+    num_render_vertices: int = 0
     warnings: list[str] = field(default_factory=list)  # for the CLI to print
 
     @property
@@ -370,6 +375,11 @@ def load(path):
     num_vertices, num_elements, num_fixed = (
         _setting(path, mesh, k, "mesh.") for k in ("num_vertices", "num_elements",
                                                    "num_fixed_dofs"))
+    # Only a scene with [render] writes it.
+    has_render = "render" in h
+    render = _setting(path, h, "render")
+    num_render, num_render_triangles = (_setting(path, render, k, "render.")
+                                        for k in ("num_vertices", "num_triangles"))
     provenance = _setting(path, h, "provenance")
     for key in ("tool", "tool_version", "scene_sha256", "mesh_sha256", "mesh_file"):
         _setting(path, provenance, key, "provenance.")
@@ -403,6 +413,10 @@ def load(path):
     rest_positions = array("rest_positions", "f64", [num_vertices, dim])
     elements = array("elements", "i32", [num_elements, dim + 1])
     fixed = array("fixed_dofs", "i32", [1, num_fixed])
+    if has_render:
+        U_render = array("U_render", "f64", [3 * num_render, r])
+        render_rest = array("render_rest_positions", "f64", [num_render, 3])
+        render_triangles = array("render_triangles", "i32", [num_render_triangles, 3])
 
     for key in sorted(arrays):
         dtype, _, values = arrays[key]
@@ -421,6 +435,10 @@ def load(path):
         if not 0 <= v < num_vertices:
             _fail(path, f"array 'elements' entry {idx} is vertex {v}, expected 0 .. "
                         f"{num_vertices - 1}")
+    for idx, v in enumerate(render_triangles if has_render else []):
+        if not 0 <= v < num_render:
+            _fail(path, f"array 'render_triangles' entry {idx} is render vertex {v}, expected 0 "
+                        f".. {num_render - 1}")
     for k, v in enumerate(fixed):
         if not 0 <= v < n or (k > 0 and v <= fixed[k - 1]):
             _fail(path, f"array 'fixed_dofs' has DOF {v} at {k}, out of range (0 to {n - 1}) or "
@@ -437,6 +455,9 @@ def load(path):
                   num_elements=num_elements, warnings=warnings)
     if embed_mesh:
         model.U, model.rest_positions, model.elements = U, rest_positions, elements
+    if has_render:
+        model.U_render, model.render_rest_positions = U_render, render_rest
+        model.render_triangles, model.num_render_vertices = render_triangles, num_render
     return model
 
 
