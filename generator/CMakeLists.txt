@@ -17,16 +17,13 @@ foreach(_stage IN LISTS STVKC_STAGES)
   set(STVKC_STAGE_INCLUDE_${_stage} "${_root}")
 endforeach()
 
-# stvkc_use_precompiled(<target>): precompiled.hpp, built once for stvkc_mesh (the first stage
-# with Eigen) and reused by every later stage and the CLI, which compile with the same flags.
+# stvkc_use_precompiled(<target>): precompiled.hpp, built once by stvkc_precompiled (its
+# precompiled.cpp is empty, as MSVC's stdafx.cpp) with common's flags and reused by every later
+# stage and the CLI, whose own definitions (tinyobjloader's, CHOLMOD's) stay out of the shared PCH.
 # common, which does not use Eigen, is left without it.
 function(stvkc_use_precompiled target)
-  if(NOT STVKC_PCH OR target STREQUAL "stvkc_common")
-    return()
-  elseif(target STREQUAL "stvkc_mesh")
-    target_precompile_headers(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/precompiled.hpp)
-  else()
-    target_precompile_headers(${target} REUSE_FROM stvkc_mesh)
+  if(STVKC_PCH AND NOT target STREQUAL "stvkc_common")
+    target_precompile_headers(${target} REUSE_FROM stvkc_precompiled)
   endif()
 endfunction()
 
@@ -87,7 +84,13 @@ add_custom_target(stvkc_macro_names DEPENDS "${_stvkc_macro_names}")
 add_dependencies(stvkc_common stvkc_macro_names)
 target_include_directories(stvkc_common PUBLIC $<BUILD_INTERFACE:${_stvkc_names_include}>)
 
-stvkc_add_stage(mesh PUBLIC stvkc_common Eigen3::Eigen)
+if(STVKC_PCH)
+  add_library(stvkc_precompiled STATIC ${CMAKE_CURRENT_SOURCE_DIR}/precompiled.cpp)
+  target_link_libraries(stvkc_precompiled PRIVATE stvkc_common Eigen3::Eigen)
+  target_precompile_headers(stvkc_precompiled PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/precompiled.hpp)
+endif()
+# The double-precision build of tinyobjloader: render vertices round-trip as the mesh's do.
+stvkc_add_stage(mesh PUBLIC stvkc_common Eigen3::Eigen PRIVATE tinyobjloader::tinyobjloader_double)
 stvkc_add_stage(scene PUBLIC stvkc_mesh Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus)
 # fem takes the boundary surface of tetrahedra from the runtime (stvk/surface.hpp), so that
 # tractions act on the faces an app draws.

@@ -43,6 +43,11 @@ Problem make_problem(Scene scene) {
   const auto t_checks = std::chrono::steady_clock::now();
   check_mesh(mesh);
   check_scene_dimension(scene, mesh);
+  // Before the factorization: a bad OBJ is refused in a moment.
+  std::optional<RenderMesh> render;
+  const auto t_render = std::chrono::steady_clock::now();
+  if (scene.render_file) render = embed_render_mesh(scene, mesh);
+  const double render_seconds = seconds_since(t_render);
   if (scene.constraints.empty())
     fail(
         "{}: the scene has no [[constraints]]; a free-floating body has rigid modes that the "
@@ -57,7 +62,9 @@ Problem make_problem(Scene scene) {
         free->free_motions, free->free_motions == 1 ? "" : "s", rigid_advice(mesh.dim));
   Problem p;
   p.seconds.read = read_seconds;
-  p.seconds.checks = seconds_since(t_checks);
+  p.seconds.checks = seconds_since(t_checks) - render_seconds;
+  p.render = std::move(render);
+  p.seconds.render = render_seconds;
   const auto t_assembly = std::chrono::steady_clock::now();
   ElementMaterials em = element_materials(scene, mesh);
   if (mesh.dim == 3)

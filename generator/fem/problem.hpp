@@ -2,11 +2,13 @@
 // A scene made ready to simulate: the scene, its checked mesh, the FEM over the free DOFs and the
 // nodal loads. The one place that ties scene, mesh and FEM together.
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "common/inputs_read.hpp"
 #include "fem/loads.hpp"
 #include "fem/memory_estimate.hpp"
+#include "fem/render_mesh.hpp"
 #include "fem/sparse_spd_factor.hpp"
 #include "fem/stvk_fem.hpp"
 #include "mesh/mesh.hpp"
@@ -25,10 +27,12 @@ struct Problem {
   // factorization of K0 and the loads.
   struct Seconds {
     double read = 0, checks = 0, assembly = 0, factorization = 0, loads = 0;
+    double render = 0;  // reading and embedding the [render] surface (apart from the checks)
   } seconds;
   // The precompute's memory by the estimate that admitted the problem (coefficients not yet in).
   MemoryEstimate memory;
-  std::vector<InputRecord> inputs;  // the files make_problem read (mesh, .bou, ...), as read
+  std::optional<RenderMesh> render;  // the scene's [render] surface, embedded in the mesh
+  std::vector<InputRecord> inputs;   // the files make_problem read (mesh, .bou, ...), as read
   const Mesh& mesh() const { return fem->mesh(); }
 };
 
