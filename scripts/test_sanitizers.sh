@@ -16,11 +16,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 . scripts/lib/jinja_python.sh test_sanitizers
 # low_memory never runs here: ASan reserves terabytes of shadow address space, which its
-# `ulimit -v` forbids.
-exclude=(-E '^low_memory$')
+# `ulimit -v` forbids. Nor MemoryEstimate.*: it holds the estimate against the process's measured
+# peak, which under ASan is the shadow memory and the quarantine's (442 MB against the plain
+# build's 79); the default suite runs it.
+exclude=(-E '^(low_memory|MemoryEstimate\..*)$')
 case "${1:-}" in
   "") ;;
-  --ci) exclude=(-E '^(low_memory|render_compile|embed_example|interactive_app)$') ;;
+  --ci) exclude=(-E '^(low_memory|MemoryEstimate\..*|render_compile|embed_example|interactive_app)$') ;;
   *) echo "usage: scripts/test_sanitizers.sh [--ci]" >&2; exit 2 ;;
 esac
 jobs="${JOBS:-$(nproc)}"
